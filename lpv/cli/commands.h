@@ -1,0 +1,29 @@
+// Subcommands of the `lpv` program. Each takes the arguments after its name
+// and returns the process exit status (FORMATS.md): 0 when the command ran
+// (whatever the verdict), 2 for bad input or usage, 1 for internal failures.
+// Each command lives in its own <name>_command.cc.
+#ifndef LPV_CLI_COMMANDS_H_
+#define LPV_CLI_COMMANDS_H_
+
+#include <string>
+#include <vector>
+
+namespace lpv::cli {
+
+/// Thrown by a command for a usage error (exit status 2).
+struct UsageError {
+  std::string message;
+};
+
+using Args = std::vector<std::string>;
+
+/// `lpv simulate lesson [--nodes ...] [--integrator rk4|cvode] [--dt DT]
+///  [--duration T] [--csv FILE] [--json]`
+int RunSimulate(const Args& args);
+/// `lpv validate FILE [--json]`: loads an lpv-problem/1 file with every check
+/// of FORMATS.md and prints a summary of what it holds.
+int RunValidate(const Args& args);
+
+}  // namespace lpv::cli
+
+#endif  // LPV_CLI_COMMANDS_H_

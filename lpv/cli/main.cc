@@ -1,0 +1,57 @@
+// Entry point of the `lpv` command-line program: dispatches to subcommands
+// and maps exceptions to the exit statuses of FORMATS.md.
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "lpv/cli/commands.h"
+#include "lpv/core/error.h"
+
+namespace {
+
+void PrintUsage(std::ostream& out) {
+  out << "usage: lpv COMMAND [ARGS...]\n"
+         "commands:\n"
+         "  simulate lesson [--nodes 0,0.5,1] [--integrator rk4|cvode] [--dt 0.002]\n"
+         "                  [--duration 40] [--csv FILE] [--json]\n"
+         "      the lesson's scheduled second-order axis (sampled-data loop)\n"
+         "  validate FILE [--json]\n"
+         "      load an lpv-problem/1 file with every check of FORMATS.md\n"
+         "  --version, --help\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintUsage(std::cerr);
+    return 2;
+  }
+  const std::string command = argv[1];
+  lpv::cli::Args args(argv + 2, argv + argc);
+  try {
+    if (command == "--help" || command == "-h" || command == "help") {
+      PrintUsage(std::cout);
+      return 0;
+    }
+    if (command == "--version") {
+      std::cout << "lpv " << LPV_VERSION_STRING << "\n";
+      return 0;
+    }
+    if (command == "simulate") return lpv::cli::RunSimulate(args);
+    if (command == "validate") return lpv::cli::RunValidate(args);
+    std::cerr << "lpv: unknown command '" << command << "'\n";
+    PrintUsage(std::cerr);
+    return 2;
+  } catch (const lpv::cli::UsageError& e) {
+    std::cerr << "lpv " << command << ": " << e.message << "\n";
+    return 2;
+  } catch (const lpv::InputError& e) {
+    std::cerr << "lpv " << command << ": error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "lpv " << command << ": internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

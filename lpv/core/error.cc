@@ -1,0 +1,37 @@
+#include "lpv/core/error.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace lpv {
+
+std::string InputErrorMessage(const std::string& source, const std::string& field,
+                              const std::string& problem, const std::string& value) {
+  std::string message = source.empty() ? std::string("input") : source;
+  if (!field.empty()) message += ": " + field;
+  message += ": " + problem;
+  if (!value.empty()) message += " (got " + value + ")";
+  return message;
+}
+
+void ThrowInputError(const std::string& source, const std::string& field,
+                     const std::string& problem, const std::string& value) {
+  throw InputError(InputErrorMessage(source, field, problem, value));
+}
+
+std::string FormatNumber(double value) {
+  if (std::isnan(value)) return "NaN";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
+  // Prefer the shortest representation that round-trips.
+  for (int precision = 1; precision <= 17; ++precision) {
+    char shorter[32];
+    std::snprintf(shorter, sizeof(shorter), "%.*g", precision, value);
+    if (std::strtod(shorter, nullptr) == value) return shorter;
+  }
+  return buffer;
+}
+
+}  // namespace lpv
