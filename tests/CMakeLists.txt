@@ -11,4 +11,24 @@ foreach(src ${LPV_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
-# Extra test helpers (shared code used by several tests) live in tests/support.
+
+
+# Install lpv into a scratch prefix and build a downstream project against it
+# with find_package(lpv). Not in the sanitizer build: an uninstrumented consumer
+# cannot load an ASan-instrumented library.
+if(NOT LPV_SANITIZE)
+  add_test(NAME install_consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+endif()
+
+# The notebooks run as tests (plain Python 3, standard library only).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME notebook_lesson_walkthrough
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/notebooks/lesson_walkthrough.py
+                   $<TARGET_FILE:lpv_cli> ${CMAKE_CURRENT_BINARY_DIR}/notebook_out)
+  set_tests_properties(notebook_lesson_walkthrough PROPERTIES TIMEOUT 300)
+endif()

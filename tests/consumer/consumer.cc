@@ -1,0 +1,30 @@
+// Downstream use of an installed lpv: builds a two-node gain table and
+// evaluates the scheduled law halfway between the nodes. Exits 0 only when the
+// interpolated control equals the hand-computed value.
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "lpv/schedule/gain_table.h"
+#include "lpv/schedule/scheduled_controller.h"
+
+int main() {
+  lpv::RectilinearGrid grid({{"rho", "1", {0.0, 1.0}}});
+  std::vector<lpv::GainNode> nodes(2);
+  for (int i = 0; i < 2; ++i) {
+    nodes[i].K = Eigen::MatrixXd::Constant(1, 2, 1.0 + i);   // K = [1 1] then [2 2]
+    nodes[i].Kr = Eigen::MatrixXd::Constant(1, 1, 3.0);
+    nodes[i].x_trim = Eigen::VectorXd::Zero(2);
+    nodes[i].u_trim = Eigen::VectorXd::Zero(1);
+  }
+  auto table = std::make_shared<const lpv::GainTable>(
+      "consumer", 1, grid, lpv::SignalList({{"x1", "m"}, {"x2", "m/s"}}),
+      lpv::SignalList({{"u", "N"}}), lpv::SignalList({{"r", "m"}}), nodes);
+  lpv::ScheduledController controller(table);
+  const double rho = 0.5, x[2] = {1.0, 2.0}, r = 1.0;
+  double u = 0.0;
+  controller.Step(&rho, x, &r, &u);
+  const double expected = -1.5 * (1.0 + 2.0) + 3.0 * 1.0;  // K(0.5) = [1.5 1.5]
+  std::cout << "u = " << u << " (expected " << expected << ")\n";
+  return std::abs(u - expected) < 1e-12 ? 0 : 1;
+}
