@@ -44,19 +44,24 @@ struct CornerWeights {
 /// object is immutable afterwards and may be shared across threads.
 class MultilinearInterpolator {
  public:
-  /// Throws InputError if the grid has more than kMaxScheduleDims axes.
+  /// Throws InputError if the grid has no axes (a default-constructed grid)
+  /// or more than kMaxScheduleDims axes.
   explicit MultilinearInterpolator(const RectilinearGrid& grid);
 
   const RectilinearGrid& grid() const { return grid_; }
 
   /// Finds the enclosing cell of `rho` (grid().dims() coordinates). Returns
-  /// true when any coordinate was clamped. noexcept, no allocation.
+  /// true when any coordinate was clamped (on a one-point axis, any other
+  /// value is out of range). A coordinate equal to an interior breakpoint
+  /// starts the cell above it (alpha = 0); the top breakpoint gives the last
+  /// cell with alpha = 1. noexcept, no allocation, O(log n) per axis.
   bool Locate(const double* rho, CellLocation* location) const noexcept;
   /// Corner indices and weights of a location. noexcept, no allocation.
   void Weights(const CellLocation& location, CornerWeights* corners) const noexcept;
 
   /// Convenience for offline use: interpolates `values` (one per grid point,
-  /// row-major) at rho. Allocates nothing but is not meant for the RT path.
+  /// row-major) at rho. Allocates nothing but is not meant for the RT path
+  /// (about 4 KB of stack). In 1-D it computes (1 - alpha) v0 + alpha v1.
   double Interpolate(const double* values, const double* rho) const;
 
  private:

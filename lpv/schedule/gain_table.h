@@ -33,9 +33,12 @@ struct GainNode {
 
 class GainTable {
  public:
-  /// Validates and builds a table. Throws InputError (naming the field and
-  /// value) for: version < 1, a node count different from grid.size(), any
-  /// size mismatch with states/inputs/references, or a non-finite entry.
+  /// Validates and builds a table. Throws InputError (source "gain table
+  /// '<name>' v<version>", naming the field, e.g. "nodes[3].K[1][0]", and the
+  /// value or size) for: version < 1, a grid without axes or with more than
+  /// kMaxScheduleDims axes, no states or no inputs (references may be empty:
+  /// Kr is then m x 0), a node count different from grid.size(), any size
+  /// mismatch with states/inputs/references, or a non-finite entry.
   GainTable(std::string name, int version, RectilinearGrid grid, SignalList states,
             SignalList inputs, SignalList references, std::vector<GainNode> nodes);
 
@@ -58,9 +61,14 @@ class GainTable {
 
   /// JSON text of the table (format "lpv-gain-table/1").
   std::string ToJson() const;
-  /// Parses JSON text; `source` names the origin in error messages.
+  /// Parses JSON text; `source` names the origin in error messages. Throws
+  /// InputError for invalid JSON, a missing field, a wrong JSON type, a
+  /// format other than "lpv-gain-table/1", a ragged matrix, and everything
+  /// the constructor rejects; the message names the JSON path
+  /// ("nodes[2].x_trim", "grid[0].points[1]").
   static GainTable FromJson(const std::string& text, const std::string& source = "gain table");
-  /// File I/O. Throw InputError when the file cannot be read/written or is malformed.
+  /// File I/O. Throw InputError when the file cannot be read/written or is
+  /// malformed. Save then Load reproduces every double bit-exactly.
   static GainTable Load(const std::string& path);
   void Save(const std::string& path) const;
 

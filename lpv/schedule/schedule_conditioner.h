@@ -59,7 +59,8 @@ struct ScheduleMeasurement {
 
 class ScheduleConditioner {
  public:
-  /// Throws InputError when !options.IsValid().
+  /// Throws InputError when !options.IsValid() (the message is IsValid's).
+  /// The filter starts at each envelope's midpoint until Reset().
   explicit ScheduleConditioner(ConditionerOptions options);
 
   std::size_t channels() const { return options_.channels.size(); }
@@ -67,26 +68,38 @@ class ScheduleConditioner {
 
   /// Initialises the filter state at `rho0` (clamped to the envelope; a
   /// non-finite value is replaced by the envelope midpoint) as the last valid
-  /// raw value at time t0.
+  /// raw value at time t0 (rho0: channels() values; t0 [s]).
   void Reset(const double* rho0, double t0) noexcept;
 
   /// One sample at time t: validates raw[j], updates rho_f, writes the
   /// conditioned values to filtered[j] (always finite, inside the envelope)
   /// and, if normalized != nullptr, eta_j. Returns the OR of all channels'
   /// flags; per-channel flags via flags(j). noexcept, no allocation.
+  ///
+  /// A sample is valid when its value is finite, t - timestamp <= stale_after
+  /// (a NaN time counts as stale) and |value - last valid| <= max_jump. An
+  /// invalid sample feeds the last valid value to the filter. Because the
+  /// jump test compares with the last *valid* value, a genuine persistent
+  /// jump keeps the channel held until the raw value comes back within
+  /// max_jump: the supervisor decides the fallback (e.g. from
+  /// last_valid_time()).
   std::uint32_t Update(double t, const ScheduleMeasurement* raw, double* filtered,
                        double* normalized = nullptr) noexcept;
 
   std::uint32_t flags(std::size_t j) const { return flags_[j]; }
   double filtered(std::size_t j) const { return state_[j]; }
-  /// The filter's rate this sample (after the limit) [units/s].
+  /// The filter's rate this sample (after the limit, before the envelope
+  /// clamp) [units/s].
   double rate(std::size_t j) const { return rate_[j]; }
+  /// Timestamp of the last valid sample of channel j (t0 after Reset) [s].
+  double last_valid_time(std::size_t j) const { return last_valid_time_[j]; }
 
  private:
   ConditionerOptions options_;
   std::vector<double> state_;
   std::vector<double> rate_;
   std::vector<double> last_valid_;
+  std::vector<double> last_valid_time_;
   std::vector<std::uint32_t> flags_;
 };
 
