@@ -8,6 +8,7 @@ foreach(src ${LPV_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE
     LPV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LPV_CLI_PATH="$<TARGET_FILE:lpv_cli>")
+  add_dependencies(${name} lpv_cli)  # CLI tests run the built program
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 

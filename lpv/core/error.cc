@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 namespace lpv {
 
@@ -25,10 +26,14 @@ std::string FormatNumber(double value) {
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  // Prefer the shortest representation that round-trips.
+  // Prefer the shortest representation that round-trips, but not an exponent
+  // form for moderate magnitudes ("10", not "1e+01").
+  const double magnitude = std::fabs(value);
+  const bool exponent_ok = magnitude != 0.0 && (magnitude < 1e-4 || magnitude >= 1e16);
   for (int precision = 1; precision <= 17; ++precision) {
     char shorter[32];
     std::snprintf(shorter, sizeof(shorter), "%.*g", precision, value);
+    if (!exponent_ok && std::strchr(shorter, 'e') != nullptr) continue;
     if (std::strtod(shorter, nullptr) == value) return shorter;
   }
   return buffer;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "lpv/schedule/gain_table.h"
 #include "lpv/schedule/scheduled_controller.h"
@@ -18,8 +19,9 @@ int main() {
     nodes[i].u_trim = Eigen::VectorXd::Zero(1);
   }
   auto table = std::make_shared<const lpv::GainTable>(
-      "consumer", 1, grid, lpv::SignalList({{"x1", "m"}, {"x2", "m/s"}}),
-      lpv::SignalList({{"u", "N"}}), lpv::SignalList({{"r", "m"}}), nodes);
+      "consumer", 1, grid, lpv::SignalList(std::vector<lpv::Signal>{{"x1", "m"}, {"x2", "m/s"}}),
+      lpv::SignalList(std::vector<lpv::Signal>{{"u", "N"}}),
+      lpv::SignalList(std::vector<lpv::Signal>{{"r", "m"}}), nodes);
   lpv::ScheduledController controller(table);
   const double rho = 0.5, x[2] = {1.0, 2.0}, r = 1.0;
   double u = 0.0;

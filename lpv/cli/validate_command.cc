@@ -1,0 +1,238 @@
+// `lpv validate FILE [--json]`: loads an lpv-problem/1 file with every check
+// of FORMATS.md (lpv::LoadProblemFile) and prints what it holds: the name,
+// the parameters (range, nominal, rate bound, grid) or the simplex, the
+// signals and each matrix's form and size.
+//
+// --json prints one object with the keys
+//   "name", "source", "format", "scheduling" ("parameters" | "simplex"),
+//   "parameters": [{"name", "unit", "min", "max", "nominal",
+//                   "rate": "unbounded" | 0 | nu | [lo, hi], "grid": [...],
+//                   "grid_given": bool}],
+//   "simplex": {"vertices": N, "rate": "unbounded" | nu}   (polytopes only),
+//   "states", "disturbances", "inputs", "outputs": [{"name", "unit"}],
+//   "form": {"A": "constant" | "polynomial" | "polytopic" | "gridded", ...},
+//   "matrices": {"A": {"form", "rows", "cols", and "terms" (monomials),
+//                      "degree", "vertices" or "grid_points" by form}, ...}.
+// A malformed file throws lpv::InputError (exit status 2, message on stderr).
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lpv/cli/commands.h"
+#include "lpv/core/error.h"
+#include "lpv/model/problem_file.h"
+
+namespace lpv::cli {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+struct ValidateArgs {
+  std::string path;
+  bool json = false;
+};
+
+ValidateArgs ParseValidateArgs(const Args& args) {
+  ValidateArgs parsed;
+  bool have_path = false;
+  for (const std::string& arg : args) {
+    if (arg == "--json") {
+      parsed.json = true;
+    } else if (arg.size() > 1 && arg[0] == '-') {
+      throw UsageError{"unknown option '" + arg + "' (usage: lpv validate FILE [--json])"};
+    } else if (have_path) {
+      throw UsageError{"more than one FILE given ('" + parsed.path + "', '" + arg +
+                       "'; usage: lpv validate FILE [--json])"};
+    } else {
+      parsed.path = arg;
+      have_path = true;
+    }
+  }
+  if (!have_path) throw UsageError{"missing FILE (usage: lpv validate FILE [--json])"};
+  return parsed;
+}
+
+std::vector<std::string> ParameterNames(const LpvModel& model) {
+  std::vector<std::string> names;
+  for (const Parameter& p : model.parameters().parameters()) names.push_back(p.name());
+  return names;
+}
+
+Json RateJson(const RateBound& rate) {
+  switch (rate.kind()) {
+    case RateBoundKind::kUnbounded:
+      return "unbounded";
+    case RateBoundKind::kZero:
+      return 0;
+    case RateBoundKind::kSymmetric:
+      return rate.upper();
+    case RateBoundKind::kInterval:
+      break;
+  }
+  return Json::array({rate.lower(), rate.upper()});
+}
+
+Json SignalsJson(const SignalList& signals) {
+  Json list = Json::array();
+  for (const Signal& s : signals.signals()) list.push_back({{"name", s.name}, {"unit", s.unit}});
+  return list;
+}
+
+std::string SignalsText(const SignalList& signals) {
+  if (signals.empty()) return "-";
+  std::string text;
+  for (const Signal& s : signals.signals()) {
+    if (!text.empty()) text += ", ";
+    text += s.name + (s.unit.empty() ? "" : " [" + s.unit + "]");
+  }
+  return text;
+}
+
+std::string ListText(const std::vector<double>& values) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) text += (i ? ", " : "") + FormatNumber(values[i]);
+  return text + "]";
+}
+
+// The matrices the model has, in file order.
+std::vector<std::pair<std::string, const ParameterMatrix*>> Matrices(const LpvModel& m) {
+  std::vector<std::pair<std::string, const ParameterMatrix*>> list = {{"A", &m.a()}};
+  if (m.has_b()) list.emplace_back("B", &m.b());
+  if (m.has_c()) list.emplace_back("C", &m.c());
+  if (m.has_d()) list.emplace_back("D", &m.d());
+  if (m.has_bu()) list.emplace_back("Bu", &m.bu());
+  return list;
+}
+
+std::vector<std::string> TermNames(const ParameterMatrix& matrix,
+                                   const std::vector<std::string>& names) {
+  std::vector<std::string> terms;
+  for (const PolynomialTerm& t : matrix.terms()) terms.push_back(MonomialName(t.exponents, names));
+  return terms;
+}
+
+Json MatrixJson(const ParameterMatrix& matrix, const std::vector<std::string>& names) {
+  Json j = {{"form", FormName(matrix.form())}, {"rows", matrix.rows()}, {"cols", matrix.cols()}};
+  switch (matrix.form()) {
+    case ParameterMatrix::Form::kConstant:
+      break;
+    case ParameterMatrix::Form::kPolynomial:
+      j["terms"] = TermNames(matrix, names);
+      j["degree"] = matrix.Degree();
+      break;
+    case ParameterMatrix::Form::kPolytopic:
+      j["vertices"] = matrix.n_vertices();
+      break;
+    case ParameterMatrix::Form::kGridded:
+      j["grid_points"] = matrix.matrices().size();
+      break;
+  }
+  return j;
+}
+
+std::string MatrixText(const ParameterMatrix& matrix, const std::vector<std::string>& names) {
+  std::string text = std::to_string(matrix.rows()) + "x" + std::to_string(matrix.cols()) + " " +
+                     FormName(matrix.form());
+  switch (matrix.form()) {
+    case ParameterMatrix::Form::kConstant:
+      break;
+    case ParameterMatrix::Form::kPolynomial: {
+      std::string terms;
+      for (const std::string& t : TermNames(matrix, names))
+        terms += (terms.empty() ? "" : ", ") + t;
+      text += " (degree " + std::to_string(matrix.Degree()) + "; terms " + terms + ")";
+      break;
+    }
+    case ParameterMatrix::Form::kPolytopic:
+      text += " (" + std::to_string(matrix.n_vertices()) + " vertices)";
+      break;
+    case ParameterMatrix::Form::kGridded:
+      text += " (" + std::to_string(matrix.matrices().size()) + " grid points)";
+      break;
+  }
+  return text;
+}
+
+void PrintJson(const LpvProblem& problem, std::ostream& out) {
+  const LpvModel& m = problem.model;
+  const std::vector<std::string> names = ParameterNames(m);
+  Json j;
+  j["name"] = m.name();
+  j["source"] = problem.source;
+  j["format"] = "lpv-problem/1";
+  const bool simplex = m.scheduling() == LpvModel::Scheduling::kSimplex;
+  j["scheduling"] = simplex ? "simplex" : "parameters";
+  Json parameters = Json::array();
+  for (const Parameter& p : m.parameters().parameters()) {
+    parameters.push_back({{"name", p.name()},
+                          {"unit", p.unit()},
+                          {"min", p.min()},
+                          {"max", p.max()},
+                          {"nominal", p.nominal()},
+                          {"rate", RateJson(p.rate())},
+                          {"grid", p.grid()},
+                          {"grid_given", p.has_grid()}});
+  }
+  j["parameters"] = parameters;
+  if (simplex) j["simplex"] = {{"vertices", m.n_vertices()}, {"rate", RateJson(m.simplex_rate())}};
+  j["states"] = SignalsJson(m.states());
+  j["disturbances"] = SignalsJson(m.disturbances());
+  j["inputs"] = SignalsJson(m.inputs());
+  j["outputs"] = SignalsJson(m.outputs());
+  Json forms = Json::object();
+  Json matrices = Json::object();
+  for (const auto& [field, matrix] : Matrices(m)) {
+    forms[field] = FormName(matrix->form());
+    matrices[field] = MatrixJson(*matrix, names);
+  }
+  j["form"] = forms;
+  j["matrices"] = matrices;
+  out << j.dump() << "\n";
+}
+
+void PrintText(const LpvProblem& problem, std::ostream& out) {
+  const LpvModel& m = problem.model;
+  const std::vector<std::string> names = ParameterNames(m);
+  out << "problem: " << m.name() << "\n";
+  out << "source: " << problem.source << " (lpv-problem/1, valid)\n";
+  if (m.scheduling() == LpvModel::Scheduling::kSimplex) {
+    out << "scheduling: unit simplex with " << m.n_vertices() << " vertices, rate "
+        << m.simplex_rate().ToString() << "\n";
+  } else if (m.parameters().empty()) {
+    out << "scheduling: none (all matrices constant)\n";
+  } else {
+    out << "parameters (" << m.parameters().size() << "):\n";
+    for (const Parameter& p : m.parameters().parameters()) {
+      out << "  " << p.name() << (p.unit().empty() ? "" : " [" + p.unit() + "]") << ": range ["
+          << FormatNumber(p.min()) << ", " << FormatNumber(p.max()) << "], nominal "
+          << FormatNumber(p.nominal()) << ", rate " << p.rate().ToString() << ", grid "
+          << ListText(p.grid()) << (p.has_grid() ? "" : " (default)") << "\n";
+    }
+  }
+  out << "states (" << m.n_states() << "): " << SignalsText(m.states()) << "\n";
+  out << "disturbances (" << m.n_disturbances() << "): " << SignalsText(m.disturbances()) << "\n";
+  out << "inputs (" << m.n_inputs() << "): " << SignalsText(m.inputs()) << "\n";
+  out << "outputs (" << m.n_outputs() << "): " << SignalsText(m.outputs()) << "\n";
+  out << "matrices:\n";
+  for (const auto& [field, matrix] : Matrices(m)) {
+    out << "  " << field << ": " << MatrixText(*matrix, names) << "\n";
+  }
+}
+
+}  // namespace
+
+int RunValidate(const Args& args) {
+  const ValidateArgs parsed = ParseValidateArgs(args);
+  const LpvProblem problem = LoadProblemFile(parsed.path);
+  if (parsed.json) {
+    PrintJson(problem, std::cout);
+  } else {
+    PrintText(problem, std::cout);
+  }
+  return 0;
+}
+
+}  // namespace lpv::cli

@@ -1,0 +1,109 @@
+// Runs the built `lpv validate` on good and bad problem files and checks the
+// exit status (FORMATS.md: 0 when the command ran, 2 for bad input or usage)
+// and the output streams.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct RunResult {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "lpv_validate_" + name;
+}
+
+RunResult RunValidate(const std::string& arguments) {
+  const std::string out = TempPath("stdout.txt");
+  const std::string err = TempPath("stderr.txt");
+  const std::string command = std::string("'") + LPV_CLI_PATH + "' validate " + arguments + " >'" +
+                              out + "' 2>'" + err + "'";
+  const int raw = std::system(command.c_str());
+  RunResult result;
+  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  result.out = ReadAll(out);
+  result.err = ReadAll(err);
+  return result;
+}
+
+std::string Quoted(const std::string& path) { return "'" + path + "'"; }
+
+const std::string kSpring = std::string(LPV_SOURCE_DIR) + "/problems/spring.json";
+
+TEST(ValidateCommandTest, GoodFilePrintsSummary) {
+  const RunResult r = RunValidate(Quoted(kSpring));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("spring with scheduled stiffness"));
+  EXPECT_THAT(r.out,
+              HasSubstr("rho: range [0, 1], nominal 0, rate |rate| <= 0.5, grid [0, 0.5, 1]"));
+  EXPECT_THAT(r.out, HasSubstr("A: 2x2 polynomial"));
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(ValidateCommandTest, JsonOutputHasRequiredKeys) {
+  const RunResult r = RunValidate(Quoted(kSpring) + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("name"), "spring with scheduled stiffness");
+  EXPECT_EQ(j.at("states").size(), 2u);
+  EXPECT_EQ(j.at("parameters").at(0).at("name"), "rho");
+  EXPECT_EQ(j.at("parameters").at(0).at("rate"), 0.5);
+  EXPECT_EQ(j.at("form").at("A"), "polynomial");
+  EXPECT_EQ(j.at("form").at("D"), "constant");
+  EXPECT_EQ(j.at("matrices").at("B").at("rows"), 2);
+}
+
+TEST(ValidateCommandTest, ExampleFilesValidate) {
+  for (const char* name : {"polytope_two_vertex.json", "gridded_pitch_axis.json"}) {
+    const RunResult r =
+        RunValidate(Quoted(std::string(LPV_SOURCE_DIR) + "/problems/" + name) + " --json");
+    EXPECT_EQ(r.status, 0) << name << ": " << r.err;
+  }
+}
+
+TEST(ValidateCommandTest, BadFileExitsTwoNamingTheField) {
+  const std::string path = TempPath("bad.json");
+  {
+    std::ofstream out(path);
+    out << R"({"format": "lpv-problem/1",
+      "parameters": [{"name": "rho", "min": 0, "max": 1, "grid": [0, 0.5, 1.5]}],
+      "A": [[-1]]})";
+  }
+  const RunResult r = RunValidate(Quoted(path));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(
+      r.err,
+      HasSubstr(path + ": parameters[0].grid[2]: grid point outside the range [0, 1] (got 1.5)"));
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(ValidateCommandTest, UsageErrorsExitTwo) {
+  EXPECT_EQ(RunValidate("").status, 2);
+  const RunResult unknown = RunValidate(Quoted(kSpring) + " --frobnicate");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("--frobnicate"));
+  const RunResult missing = RunValidate(Quoted(TempPath("does_not_exist.json")));
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_THAT(missing.err, HasSubstr("cannot open"));
+}
+
+}  // namespace
