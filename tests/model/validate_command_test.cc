@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 namespace {
 
 using ::testing::HasSubstr;
@@ -29,7 +31,8 @@ std::string ReadAll(const std::string& path) {
 }
 
 std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "lpv_validate_" + name;
+  // Each test runs in its own process, possibly in parallel: the pid keeps files apart.
+  return ::testing::TempDir() + "lpv_validate_" + std::to_string(::getpid()) + "_" + name;
 }
 
 RunResult RunValidate(const std::string& arguments) {

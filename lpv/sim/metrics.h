@@ -1,0 +1,52 @@
+// Aggregate closed-loop metrics over sampled signals (§9.3): tracking error
+// RMS and peak, peak control, saturation duration.
+#ifndef LPV_SIM_METRICS_H_
+#define LPV_SIM_METRICS_H_
+
+#include <cstddef>
+
+#include "lpv/sim/simulation_trace.h"
+
+namespace lpv {
+
+/// Metrics over samples k = 0..N (N + 1 samples). For several references the
+/// error at a sample is the vector e_k; ||.|| is the Euclidean norm and
+/// |.|_inf the largest absolute entry (for one reference both are |e_k|, the
+/// lesson's definitions).
+struct TrackingMetrics {
+  /// e_RMS = sqrt( (1/(N+1)) sum_k ||e_k||^2 ), the lesson's sample mean
+  /// (units of the tracked state).
+  double rms_error = 0.0;
+  double peak_error = 0.0;    ///< e_max = max_k |e_k|_inf.
+  double peak_control = 0.0;  ///< u_max = max_k |u_k|_inf (applied control).
+  /// Total time with the control at a limit [s]: dt times the number of
+  /// saturated samples k < N (u_k is held over [t_k, t_k + dt]; the last
+  /// sample opens no interval).
+  double saturation_time = 0.0;
+  std::size_t samples = 0;  ///< N + 1.
+};
+
+/// Streaming accumulation (used inside the simulation loop; no allocation).
+class MetricsAccumulator {
+ public:
+  /// Adds one sample: e (p values), u (m values), whether u was at a limit
+  /// and the length of the interval the sample's u is held over [s] (0 for
+  /// the last sample).
+  void Add(const double* e, std::size_t p, const double* u, std::size_t m, bool saturated,
+           double hold_interval) noexcept;
+  /// The metrics of the samples added so far (rms 0 when none).
+  TrackingMetrics Result() const noexcept;
+
+ private:
+  double sum_squared_error_ = 0.0;
+  TrackingMetrics metrics_;
+};
+
+/// Metrics of a trace recorded with sample period dt [s] (saturation from the
+/// kInputSaturated bit of controller_flags). Equal to what the simulator
+/// accumulates while running.
+TrackingMetrics ComputeMetrics(const SimulationTrace& trace, double dt);
+
+}  // namespace lpv
+
+#endif  // LPV_SIM_METRICS_H_

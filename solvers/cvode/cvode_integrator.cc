@@ -1,0 +1,207 @@
+#include "solvers/cvode/cvode_integrator.h"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "lpv/core/error.h"
+
+namespace lpv {
+
+namespace {
+
+constexpr const char* kSource = "cvode options";
+
+IntegrationStatus MapFlag(int flag) {
+  switch (flag) {
+    case CV_TOO_MUCH_WORK:
+      return IntegrationStatus::kTooMuchWork;
+    case CV_TOO_MUCH_ACC:
+      return IntegrationStatus::kTooMuchAccuracy;
+    case CV_ERR_FAILURE:
+      return IntegrationStatus::kErrorTestFailure;
+    case CV_CONV_FAILURE:
+    case CV_NLS_FAIL:
+    case CV_NLS_SETUP_FAIL:
+      return IntegrationStatus::kConvergenceFailure;
+    case CV_LSETUP_FAIL:
+    case CV_LSOLVE_FAIL:
+      return IntegrationStatus::kLinearSolverFailure;
+    case CV_RHSFUNC_FAIL:
+    case CV_FIRST_RHSFUNC_ERR:
+    case CV_REPTD_RHSFUNC_ERR:
+    case CV_UNREC_RHSFUNC_ERR:
+      return IntegrationStatus::kRhsFailure;
+    default:
+      return IntegrationStatus::kSolverFailure;
+  }
+}
+
+void Check(int flag, const char* what) {
+  if (flag < 0) {
+    throw std::runtime_error(std::string("CVODE setup failed in ") + what + " (flag " +
+                             std::to_string(flag) + ")");
+  }
+}
+
+}  // namespace
+
+bool CvodeOptions::IsValid(std::string* error) const {
+  auto fail = [error](const char* field, const char* problem, const std::string& value) {
+    if (error != nullptr) *error = InputErrorMessage(kSource, field, problem, value);
+    return false;
+  };
+  if (!std::isfinite(rtol) || !(rtol > 0.0) || !(rtol < 1.0)) {
+    return fail("rtol", "must be a number in (0, 1)", FormatNumber(rtol));
+  }
+  if (!std::isfinite(atol) || !(atol > 0.0)) {
+    return fail("atol", "must be a positive finite number", FormatNumber(atol));
+  }
+  if (max_steps < 1) return fail("max_steps", "must be at least 1", std::to_string(max_steps));
+  if (max_order < 1 || max_order > 5) {
+    return fail("max_order", "must be in 1..5 (BDF)", std::to_string(max_order));
+  }
+  if (!std::isfinite(max_step) || max_step < 0.0) {
+    return fail("max_step", "must be >= 0 (0 = unlimited)", FormatNumber(max_step));
+  }
+  return true;
+}
+
+CvodeIntegrator::CvodeIntegrator(CvodeOptions options) : options_(options) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw InputError(error);
+}
+
+CvodeIntegrator::~CvodeIntegrator() { Free(); }
+
+void CvodeIntegrator::Free() noexcept {
+  if (cvode_mem_ != nullptr) CVodeFree(&cvode_mem_);
+  if (solver_ != nullptr) SUNLinSolFree(solver_);
+  if (matrix_ != nullptr) SUNMatDestroy(matrix_);
+  if (y_ != nullptr) N_VDestroy(y_);
+  if (context_ != nullptr) SUNContext_Free(&context_);
+  cvode_mem_ = nullptr;
+  solver_ = nullptr;
+  matrix_ = nullptr;
+  y_ = nullptr;
+  context_ = nullptr;
+  n_ = 0;
+}
+
+void CvodeIntegrator::Initialize(const ContinuousPlant& plant) {
+  if (plant.n_states() == 0) ThrowInputError("cvode integrator", "plant", "has no states");
+  held_u_.assign(plant.n_inputs(), 0.0);
+  held_p_.assign(plant.n_parameters(), 0.0);
+  plant_ = &plant;
+  stats_ = IntegratorStats{};
+  last_code_ = 0;
+  message_[0] = '\0';
+  if (cvode_mem_ != nullptr && n_ == plant.n_states()) return;  // reuse the CVODE objects
+
+  Free();
+  const std::size_t n = plant.n_states();
+  const auto length = static_cast<sunindextype>(n);
+  try {
+    Check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
+    y_ = N_VNew_Serial(length, context_);
+    if (y_ == nullptr) Check(-1, "N_VNew_Serial");
+    N_VConst(0.0, y_);
+    matrix_ = SUNDenseMatrix(length, length, context_);
+    if (matrix_ == nullptr) Check(-1, "SUNDenseMatrix");
+    solver_ = SUNLinSol_Dense(y_, matrix_, context_);
+    if (solver_ == nullptr) Check(-1, "SUNLinSol_Dense");
+    cvode_mem_ = CVodeCreate(CV_BDF, context_);
+    if (cvode_mem_ == nullptr) Check(-1, "CVodeCreate");
+    Check(CVodeSetErrHandlerFn(cvode_mem_, &CvodeIntegrator::ErrorHandler, this),
+          "CVodeSetErrHandlerFn");
+    Check(CVodeInit(cvode_mem_, &CvodeIntegrator::Rhs, 0.0, y_), "CVodeInit");
+    Check(CVodeSStolerances(cvode_mem_, options_.rtol, options_.atol), "CVodeSStolerances");
+    Check(CVodeSetUserData(cvode_mem_, this), "CVodeSetUserData");
+    Check(CVodeSetLinearSolver(cvode_mem_, solver_, matrix_), "CVodeSetLinearSolver");
+    Check(CVodeSetMaxNumSteps(cvode_mem_, options_.max_steps), "CVodeSetMaxNumSteps");
+    Check(CVodeSetMaxOrd(cvode_mem_, options_.max_order), "CVodeSetMaxOrd");
+    if (options_.max_step > 0.0)
+      Check(CVodeSetMaxStep(cvode_mem_, options_.max_step), "CVodeSetMaxStep");
+  } catch (...) {
+    Free();
+    plant_ = nullptr;
+    throw;
+  }
+  n_ = n;
+}
+
+int CvodeIntegrator::Rhs(double t, N_Vector y, N_Vector ydot, void* user_data) {
+  auto* self = static_cast<CvodeIntegrator*>(user_data);
+  const double* state = N_VGetArrayPointer(y);
+  double* derivative = N_VGetArrayPointer(ydot);
+  self->plant_->Derivative(t, state, self->held_u_.data(),
+                           self->held_p_.empty() ? nullptr : self->held_p_.data(), derivative);
+  for (std::size_t i = 0; i < self->n_; ++i) {
+    if (!std::isfinite(derivative[i])) return 1;  // recoverable: CVODE retries a smaller step
+  }
+  return 0;
+}
+
+void CvodeIntegrator::ErrorHandler(int error_code, const char* module, const char* function,
+                                   char* msg, void* user_data) {
+  auto* self = static_cast<CvodeIntegrator*>(user_data);
+  std::snprintf(self->message_.data(), self->message_.size(), "%s/%s (%d): %s",
+                module != nullptr ? module : "", function != nullptr ? function : "", error_code,
+                msg != nullptr ? msg : "");
+}
+
+IntegrationStatus CvodeIntegrator::Advance(double t0, double h, const double* u, const double* p,
+                                           double* x) noexcept {
+  if (plant_ == nullptr || cvode_mem_ == nullptr) return IntegrationStatus::kNotInitialized;
+  const double t1 = t0 + h;
+  if (!std::isfinite(t0) || !std::isfinite(h) || !(h > 0.0) || !(t1 > t0)) {
+    ++stats_.failures;
+    return IntegrationStatus::kInvalidInterval;
+  }
+  for (std::size_t i = 0; i < held_u_.size(); ++i) held_u_[i] = u[i];
+  for (std::size_t i = 0; i < held_p_.size(); ++i) held_p_[i] = p[i];
+  double* y = N_VGetArrayPointer(y_);
+  for (std::size_t i = 0; i < n_; ++i) y[i] = x[i];
+
+  int flag = CVodeReInit(cvode_mem_, t0, y_);
+  if (flag == CV_SUCCESS) flag = CVodeSetStopTime(cvode_mem_, t1);  // one-shot: every interval
+  double t_reached = t0;
+  if (flag == CV_SUCCESS) flag = CVode(cvode_mem_, t1, y_, &t_reached, CV_NORMAL);
+
+  long steps = 0, rhs = 0, rhs_ls = 0;
+  CVodeGetNumSteps(cvode_mem_, &steps);
+  CVodeGetNumRhsEvals(cvode_mem_, &rhs);
+  CVodeGetNumLinRhsEvals(cvode_mem_, &rhs_ls);
+  stats_.steps += static_cast<std::uint64_t>(steps);
+  stats_.rhs_evaluations += static_cast<std::uint64_t>(rhs + rhs_ls);
+
+  bool finite = true;
+  for (std::size_t i = 0; i < n_; ++i) {
+    x[i] = y[i];
+    finite = finite && std::isfinite(y[i]);
+  }
+  if (flag != CV_TSTOP_RETURN && flag != CV_SUCCESS) {
+    last_code_ = flag;
+    ++stats_.failures;
+    return MapFlag(flag);
+  }
+  if (!finite) {
+    last_code_ = 0;
+    ++stats_.failures;
+    return IntegrationStatus::kNonFiniteState;
+  }
+  ++stats_.intervals;
+  return IntegrationStatus::kSuccess;
+}
+
+std::unique_ptr<Integrator> MakeCvodeIntegrator(const CvodeOptions& options) {
+  return std::make_unique<CvodeIntegrator>(options);
+}
+
+}  // namespace lpv
