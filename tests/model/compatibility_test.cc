@@ -1,6 +1,7 @@
 // Tests of the coordinate-compatibility checks between models, parameter
 // sets and grids (§2): each mismatch is rejected naming the first position
 // and both values.
+#include "tests/support/input_error_of.h"
 #include "lpv/model/compatibility.h"
 
 #include <gmock/gmock.h>
@@ -16,14 +17,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+std::string ErrorOf(const std::function<void()>& f) { return testing_support::InputErrorOf(f); }
 
 struct ModelSpec {
   std::vector<Parameter> parameters = {Parameter("speed", "m/s", 10, 30),

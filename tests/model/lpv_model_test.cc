@@ -1,5 +1,6 @@
 // Tests of LpvModel: size consistency between A, B, C, D, Bu, one scheduling
 // description for all matrices, and signal names.
+#include "tests/support/input_error_of.h"
 #include "lpv/model/lpv_model.h"
 
 #include <gmock/gmock.h>
@@ -15,14 +16,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+std::string ErrorOf(const std::function<void()>& f) { return testing_support::InputErrorOf(f); }
 
 ParameterMatrix Zeros(Eigen::Index rows, Eigen::Index cols) {
   return ParameterMatrix::Constant(Eigen::MatrixXd::Zero(rows, cols));

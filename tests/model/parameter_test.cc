@@ -1,5 +1,6 @@
 // Tests of Parameter, RateBound and ParameterSet: validation, defaults,
 // normalisation and rate vertices.
+#include "tests/support/input_error_of.h"
 #include "lpv/model/parameter.h"
 
 #include <gmock/gmock.h>
@@ -18,14 +19,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+std::string ErrorOf(const std::function<void()>& f) { return testing_support::InputErrorOf(f); }
 
 TEST(RateBoundTest, KindsAndVertices) {
   const RateBound unbounded;

@@ -11,41 +11,19 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/cli_runner.h"
+
 #include <unistd.h>
 
 namespace {
 
 using ::testing::HasSubstr;
 
-struct RunResult {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using RunResult = lpv::testing_support::CliResult;
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::string TempPath(const std::string& name) {
-  // Each test runs in its own process, possibly in parallel: the pid keeps files apart.
-  return ::testing::TempDir() + "lpv_validate_" + std::to_string(::getpid()) + "_" + name;
-}
-
+std::string TempPath(const std::string& name) { return lpv::testing_support::ScratchPath(name); }
 RunResult RunValidate(const std::string& arguments) {
-  const std::string out = TempPath("stdout.txt");
-  const std::string err = TempPath("stderr.txt");
-  const std::string command = std::string("'") + LPV_CLI_PATH + "' validate " + arguments + " >'" +
-                              out + "' 2>'" + err + "'";
-  const int raw = std::system(command.c_str());
-  RunResult result;
-  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  result.out = ReadAll(out);
-  result.err = ReadAll(err);
-  return result;
+  return lpv::testing_support::RunLpv("validate " + arguments);
 }
 
 std::string Quoted(const std::string& path) { return "'" + path + "'"; }

@@ -1,3 +1,4 @@
+#include "tests/support/input_error_of.h"
 #include "lpv/schedule/gain_table.h"
 
 #include <cmath>
@@ -53,14 +54,7 @@ struct TableParts {
 };
 
 // The message of the InputError thrown by f ("" when nothing is thrown).
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string ErrorOf(const std::function<void()>& f) { return testing_support::InputErrorOf(f); }
 
 TEST(GainTableTest, BuildsAndPacksNodes) {
   const TableParts parts;

@@ -1,3 +1,4 @@
+#include "tests/support/input_error_of.h"
 #include "lpv/schedule/scheduled_controller.h"
 
 #include <array>
@@ -214,14 +215,7 @@ TEST(ScheduledControllerTest, NonFiniteInputHoldsOutput) {
   EXPECT_NEAR(u[1], std::max(-0.5, std::min(0.5, expected[1])), 1e-13);
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string ErrorOf(const std::function<void()>& f) { return testing_support::InputErrorOf(f); }
 
 TEST(ScheduledControllerTest, RejectsBadLimitsAndNullTable) {
   const auto table = MakeTable2D();
@@ -243,7 +237,7 @@ TEST(ScheduledControllerTest, RejectsBadLimitsAndNullTable) {
               AllOf(HasSubstr("limits[1]"), HasSubstr("u_min must be <= u_max"), HasSubstr("-1 > -2")));
   EXPECT_THAT(ErrorOf([&] { ScheduledController(table, limits(-two, -kInf * two)); }),
               HasSubstr("limits.u_max[0]"));
-  EXPECT_EQ(ErrorOf([&] { ScheduledController(table, limits(two, two)); }), "")
+  EXPECT_EQ(ErrorOf([&] { ScheduledController(table, limits(two, two)); }), "<no error>")
       << "u_min == u_max is allowed";
 }
 

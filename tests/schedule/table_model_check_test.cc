@@ -1,5 +1,6 @@
 // Tests of CheckTableMatchesModel: a gain table is usable with a model only
 // in the same coordinates (§2) and inside the model's parameter ranges.
+#include "tests/support/input_error_of.h"
 #include "lpv/schedule/table_model_check.h"
 
 #include <gmock/gmock.h>
@@ -16,14 +17,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+std::string ErrorOf(const std::function<void()>& f) { return testing_support::InputErrorOf(f); }
 
 LpvModel Model() {
   LpvModelData data;

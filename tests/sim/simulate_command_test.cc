@@ -13,41 +13,17 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/cli_runner.h"
+
 namespace {
 
-struct RunResult {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using lpv::testing_support::CliResult;
+using lpv::testing_support::ReadTextFile;
+using RunResult = CliResult;
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "lpv_simulate_" + std::to_string(::getpid()) + "_" + name;
-}
-
-// Runs `lpv simulate <args>`; arguments are passed through the shell, so they
-// must not need quoting.
-RunResult RunCli(const std::string& args) {
-  const std::string out_path = TempPath("stdout.txt");
-  const std::string err_path = TempPath("stderr.txt");
-  const std::string command =
-      std::string(LPV_CLI_PATH) + " simulate " + args + " >" + out_path + " 2>" + err_path;
-  RunResult result;
-  const int raw = std::system(command.c_str());
-  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  result.out = ReadFile(out_path);
-  result.err = ReadFile(err_path);
-  std::remove(out_path.c_str());
-  std::remove(err_path.c_str());
-  return result;
-}
+std::string TempPath(const std::string& name) { return lpv::testing_support::ScratchPath(name); }
+// Runs `lpv simulate <args>`.
+RunResult RunCli(const std::string& args) { return lpv::testing_support::RunLpv("simulate " + args); }
 
 // The lesson's printed values (§10/§11 output, 6 decimals); 1e-6 covers the
 // print rounding (<= 5e-7).
