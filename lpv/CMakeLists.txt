@@ -14,7 +14,8 @@ add_library(lpv::lpv ALIAS lpv)
 set_target_properties(lpv PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(lpv PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/lpv-extras>)
 target_compile_features(lpv PUBLIC cxx_std_17)
 target_link_libraries(lpv
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json

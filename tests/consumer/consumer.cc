@@ -8,6 +8,9 @@
 
 #include "lpv/schedule/gain_table.h"
 #include "lpv/schedule/scheduled_controller.h"
+#include "lpv/sim/rk4_integrator.h"
+#include "problems/lesson/lesson_reference.h"
+#include "problems/lesson/lesson_scenario.h"
 
 int main() {
   lpv::RectilinearGrid grid({{"rho", "1", {0.0, 1.0}}});
@@ -28,5 +31,18 @@ int main() {
   controller.Step(&rho, x, &r, &u);
   const double expected = -1.5 * (1.0 + 2.0) + 3.0 * 1.0;  // K(0.5) = [1.5 1.5]
   std::cout << "u = " << u << " (expected " << expected << ")\n";
-  return std::abs(u - expected) < 1e-12 ? 0 : 1;
+  if (std::abs(u - expected) >= 1e-12) return 1;
+
+  // The installed built-in lesson scenario runs and agrees with the installed
+  // transcription of the lesson's own algorithm (same arithmetic: 1e-9).
+  lpv::lesson::LessonScenarioOptions options;
+  options.duration = 5.0;
+  options.record = false;
+  lpv::Rk4Integrator rk4;
+  const lpv::SimulationResult run = lpv::lesson::RunLessonScenario(options, rk4);
+  const lpv::lesson::ReferenceMetrics reference =
+      lpv::lesson::RunLessonReference(options.nodes, options.dt, options.duration);
+  std::cout << "lesson 5 s: rms " << run.metrics.rms_error << " (reference " << reference.rms_error
+            << ")\n";
+  return std::abs(run.metrics.rms_error - reference.rms_error) < 1e-9 ? 0 : 1;
 }
