@@ -1,14 +1,18 @@
 # Google Benchmark programs (built with -DLPV_BUILD_BENCHMARKS=ON). Each
 # *_bench.cc is one program; bench/support holds shared helpers (allocation
-# counting), compiled into every program. A smoke test runs each program with
-# a minimal time per benchmark in CTest (label "bench").
+# counting), compiled into every program together with the one malloc counter
+# of the project (tests/support/malloc_counter.cc). A smoke test runs each
+# program with a minimal time per benchmark in CTest (label "bench").
 file(GLOB LPV_BENCH_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cc)
+list(APPEND LPV_BENCH_SUPPORT ${PROJECT_SOURCE_DIR}/tests/support/malloc_counter.cc)
 file(GLOB LPV_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
 foreach(src ${LPV_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  # The allocation counter replaces the global operator new of the program.
+  # The malloc counter interposes the C allocator of the program (compiled
+  # out under LPV_SANITIZE, where ASan owns malloc).
   add_executable(${name} ${src} ${LPV_BENCH_SUPPORT})
   target_link_libraries(${name} PRIVATE lpv lpv_warnings benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE $<$<BOOL:${LPV_SANITIZE}>:LPV_SANITIZE>)
   if(LPV_BUILD_TESTS)
     add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0.001
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

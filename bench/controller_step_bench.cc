@@ -2,12 +2,16 @@
 // breakpoints) and a 3-D schedule (10 x 8 x 6 non-uniform), with gain shapes
 // m x n = 4 x 2 and 2 x 4 and one reference. The scheduling point cycles
 // through a precomputed pseudo-random sequence so that the cell search is
-// exercised. Counter allocs_per_step: heap allocations per Step inside the
-// timed loop (must be 0).
+// exercised. Counter allocs_per_step: C-allocator calls (malloc and friends,
+// hence also operator new) per Step inside the timed loop. It must be 0: a
+// benchmark that allocates is reported with SkipWithError and the program
+// exits with status 1, so that its CTest smoke test fails.
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -17,6 +21,10 @@
 
 namespace lpv {
 namespace {
+
+// Set by a benchmark that saw an allocation inside its timed loop; main()
+// then exits with status 1.
+bool g_allocated_in_step = false;
 
 // `count` strictly increasing, non-uniform breakpoints on [lo, hi]
 // (quadratic spacing: dense near lo).
@@ -92,10 +100,20 @@ void BM_ControllerStep(benchmark::State& state) {
   }
   const std::uint64_t allocs_after = bench::AllocationCount();
   benchmark::DoNotOptimize(flags);
+  const std::uint64_t allocations = allocs_after - allocs_before;
   state.counters["allocs_per_step"] =
-      static_cast<double>(allocs_after - allocs_before) / static_cast<double>(state.iterations());
-  state.SetLabel(std::to_string(dims) + "-D " + std::to_string(grid.size()) + " nodes, K " +
-                 std::to_string(m) + "x" + std::to_string(n));
+      static_cast<double>(allocations) / static_cast<double>(state.iterations());
+  std::string label = std::to_string(dims) + "-D " + std::to_string(grid.size()) + " nodes, K " +
+                      std::to_string(m) + "x" + std::to_string(n);
+  if (!bench::AllocationCountingEnabled()) label += " (allocation counting off: sanitizer build)";
+  state.SetLabel(label);
+  if (allocations > 0) {
+    g_allocated_in_step = true;
+    const std::string message = "ScheduledController::Step allocated: " +
+                                std::to_string(allocations) + " allocation calls in " +
+                                std::to_string(state.iterations()) + " steps (must be 0)";
+    state.SkipWithError(message.c_str());
+  }
 }
 
 BENCHMARK(BM_ControllerStep)
@@ -106,6 +124,22 @@ BENCHMARK(BM_ControllerStep)
     ->Args({3, 2, 4});
 
 }  // namespace
+
+/// Whether any benchmark of this program allocated inside its timed loop.
+bool AllocatedInStep() { return g_allocated_in_step; }
+
 }  // namespace lpv
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN, plus a failing exit status when a step allocated (Google
+// Benchmark itself exits 0 after SkipWithError).
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  if (lpv::AllocatedInStep()) {
+    std::fprintf(stderr, "FAILED: ScheduledController::Step allocated (see the errors above)\n");
+    return 1;
+  }
+  return 0;
+}

@@ -1,6 +1,8 @@
-// Counts heap allocations made through global operator new in a benchmark
-// program (the counter replaces the global operator new/delete of the binary
-// it is linked into). Used to show that real-time steps allocate nothing.
+// Allocation counting for the benchmark programs: a thin view of the
+// project's single malloc counter (tests/support/malloc_counter.h), which
+// interposes malloc, calloc, realloc and the aligned allocators of the
+// program and therefore also sees operator new (libstdc++ calls malloc),
+// Eigen and SUNDIALS. Used to show that real-time steps allocate nothing.
 #ifndef LPV_BENCH_SUPPORT_ALLOC_COUNTER_H_
 #define LPV_BENCH_SUPPORT_ALLOC_COUNTER_H_
 
@@ -8,8 +10,13 @@
 
 namespace lpv::bench {
 
-/// Number of successful global operator new calls since program start.
+/// Number of C-allocator allocation calls (malloc, calloc, realloc, aligned
+/// variants) in the process since program start; 0 when counting is disabled.
 std::uint64_t AllocationCount();
+
+/// False in the sanitizer build (LPV_SANITIZE), where ASan owns malloc and
+/// nothing is counted.
+bool AllocationCountingEnabled();
 
 }  // namespace lpv::bench
 

@@ -2,19 +2,29 @@
 //  [--duration 40] [--csv FILE] [--json] [--rtol 1e-8] [--atol 1e-10]`
 // (FORMATS.md, "The lesson's example as a built-in"): runs the lesson's
 // scenario through the lpv runtime and prints its metrics.
+//
+// Exit status 0 whenever the simulation ran, also when the integration
+// failed part-way (then `status` is integration_failed, with the failure
+// time, and the metrics cover the samples completed); 2 for bad input or
+// usage (an option given twice, too many samples, a CSV file that cannot be
+// created); 1 for internal failures.
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "lpv/cli/commands.h"
 #include "lpv/core/error.h"
+#include "lpv/sim/closed_loop_simulator.h"
 #include "lpv/sim/csv_writer.h"
 #include "lpv/sim/cvode_factory.h"
 #include "lpv/sim/rk4_integrator.h"
@@ -25,6 +35,14 @@ namespace lpv::cli {
 namespace {
 
 constexpr const char* kSource = "simulate lesson";
+
+// Largest number of samples N + 1 of a run: bounds the run time (about 6 s
+// with RK4, several minutes with CVODE).
+constexpr double kMaxSamples = 5e7;
+// Largest number of samples with --csv: the trace and the CSV table take
+// about 224 bytes per sample in memory (1.1 GB at this bound) and the file
+// about 170 bytes per row.
+constexpr double kMaxCsvSamples = 5e6;
 
 // Shortest round-trip text of a number without exponent surprises
 // ("40.0", "0.002"), as nlohmann-json prints it.
@@ -75,6 +93,7 @@ SimulateArgs Parse(const Args& args) {
     throw UsageError{"unknown problem '" + args[0] + "' (known: lesson)"};
   }
   SimulateArgs parsed;
+  std::set<std::string> seen;
   for (std::size_t i = 1; i < args.size(); ++i) {
     std::string option = args[i];
     std::optional<std::string> value;
@@ -83,15 +102,17 @@ SimulateArgs Parse(const Args& args) {
       value = option.substr(equals + 1);
       option = option.substr(0, equals);
     }
+    const bool known = option == "--json" || option == "--nodes" || option == "--integrator" ||
+                       option == "--dt" || option == "--duration" || option == "--csv" ||
+                       option == "--rtol" || option == "--atol";
+    if (!known) throw UsageError{"unknown option '" + args[i] + "'"};
+    // A repeated option would silently override the first value.
+    if (!seen.insert(option).second) throw UsageError{option + " given more than once"};
     if (option == "--json") {
       if (value) throw UsageError{"--json takes no value (got '" + *value + "')"};
       parsed.json = true;
       continue;
     }
-    const bool known = option == "--nodes" || option == "--integrator" || option == "--dt" ||
-                       option == "--duration" || option == "--csv" || option == "--rtol" ||
-                       option == "--atol";
-    if (!known) throw UsageError{"unknown option '" + args[i] + "'"};
     if (!value) {
       if (i + 1 >= args.size()) throw UsageError{option + " needs a value"};
       value = args[++i];
@@ -126,6 +147,19 @@ SimulateArgs Parse(const Args& args) {
     ThrowInputError(kSource, "--dt", "must not exceed --duration " + Text(parsed.scenario.duration),
                     Text(parsed.scenario.dt));
   }
+  // N = llround(T / dt) intervals, N + 1 samples (the lesson's loop).
+  const double samples = std::round(parsed.scenario.duration / parsed.scenario.dt) + 1.0;
+  const bool csv = !parsed.csv_path.empty();
+  const double max_samples = csv ? kMaxCsvSamples : kMaxSamples;
+  if (samples > max_samples) {
+    char count[64];
+    std::snprintf(count, sizeof(count), "%.0f", samples);
+    ThrowInputError(kSource, "--dt",
+                    "with --duration " + Text(parsed.scenario.duration) + " gives " + count +
+                        " samples, more than the " + FormatNumber(max_samples) + " allowed" +
+                        (csv ? " with --csv" : "") + " (use a larger --dt or a shorter --duration)",
+                    Text(parsed.scenario.dt));
+  }
   if (parsed.integrator != "cvode" && (parsed.rtol || parsed.atol)) {
     throw UsageError{std::string(parsed.rtol ? "--rtol" : "--atol") +
                      " applies only to --integrator cvode"};
@@ -147,22 +181,51 @@ std::unique_ptr<Integrator> MakeIntegrator(const SimulateArgs& args, CvodeOption
   return MakeCvodeIntegrator(*cvode);
 }
 
+// Time of the last sample t_N = N dt of the run asked for [s].
+double FinalTime(const lesson::LessonScenario& scenario) {
+  SimulationOptions options;
+  options.dt = scenario.options().dt;
+  options.duration = scenario.options().duration;
+  return options.final_time();
+}
+
+// Start of the interval whose integration failed [s].
+double FailureTime(const SimulateArgs& args, const SimulationResult& result) {
+  return static_cast<double>(result.failed_sample) * args.scenario.dt;
+}
+
 void PrintHuman(const SimulateArgs& args, const lesson::LessonScenario& scenario,
-                const SimulationResult& result) {
-  std::printf("lesson axis: integrator %s, dt %s s, duration %s s, %zu samples\n",
+                const SimulationResult& result, const Integrator& integrator) {
+  std::printf("lesson axis: integrator %s, dt %s s, duration %s s, final time %s s, %zu samples\n",
               args.integrator.c_str(), Text(args.scenario.dt).c_str(),
-              Text(args.scenario.duration).c_str(), result.metrics.samples);
+              Text(args.scenario.duration).c_str(), Text(FinalTime(scenario)).c_str(),
+              result.metrics.samples);
+  if (result.status == SimulationStatus::kCompleted) {
+    std::printf("Status: completed\n");
+  } else {
+    std::printf("Status: integration_failed in the interval starting at t = %s s (%s%s%s); "
+                "metrics over the %zu samples completed\n",
+                Text(FailureTime(args, result)).c_str(), ToString(result.integration_status),
+                *integrator.last_solver_message() != '\0' ? ": " : "",
+                integrator.last_solver_message(), result.metrics.samples);
+  }
   for (const lesson::LessonNodeGains& node : scenario.node_gains()) {
     std::printf("node rho=%.6f: k1=%.6f, k2=%.6f, kr=%.6f\n", node.rho, node.k1, node.k2, node.kr);
   }
-  std::printf("RMS tracking error: %.6f\n", result.metrics.rms_error);
-  std::printf("Peak absolute error: %.6f\n", result.metrics.peak_error);
-  std::printf("Peak absolute control: %.6f\n", result.metrics.peak_control);
-  std::printf("Saturation time: %.6f s\n", result.metrics.saturation_time);
+  const TrackingMetrics& m = result.metrics;
+  std::printf("RMS tracking error: %.6f\n", m.rms_error);
+  std::printf("Peak absolute error: %.6f\n", m.peak_error);
+  std::printf("Peak absolute control: %.6f\n", m.peak_control);
+  std::printf("Saturation time: %.6f s\n", m.saturation_time);
+  std::printf("Schedule clamped to the table grid: %.6f s\n", m.schedule_clamped_time);
+  std::printf("Schedule rate limited: %.6f s\n", m.rate_limited_time);
+  std::printf("Schedule clamped to the envelope: %.6f s\n", m.envelope_clamped_time);
+  std::printf("Schedule holding last valid value: %.6f s\n", m.holding_time);
 }
 
 nlohmann::json ToJson(const SimulateArgs& args, const CvodeOptions& cvode,
-                      const lesson::LessonScenario& scenario, const SimulationResult& result) {
+                      const lesson::LessonScenario& scenario, const SimulationResult& result,
+                      const Integrator& integrator) {
   nlohmann::json out;
   out["problem"] = "lesson";
   out["integrator"] = args.integrator;
@@ -172,23 +235,63 @@ nlohmann::json ToJson(const SimulateArgs& args, const CvodeOptions& cvode,
   }
   out["dt"] = args.scenario.dt;
   out["duration"] = args.scenario.duration;
+  out["final_time"] = FinalTime(scenario);
   out["samples"] = result.metrics.samples;
-  out["status"] =
-      result.status == SimulationStatus::kCompleted ? "completed" : "integration_failed";
+  if (result.status == SimulationStatus::kCompleted) {
+    out["status"] = "completed";
+  } else {
+    out["status"] = "integration_failed";
+    out["failure_time"] = FailureTime(args, result);
+    out["integration_status"] = ToString(result.integration_status);
+    out["solver_message"] = integrator.last_solver_message();
+  }
   nlohmann::json nodes = nlohmann::json::array();
   for (const lesson::LessonNodeGains& node : scenario.node_gains()) {
     nodes.push_back({{"rho", node.rho}, {"k1", node.k1}, {"k2", node.k2}, {"kr", node.kr}});
   }
   out["nodes"] = nodes;
-  out["rms_error"] = result.metrics.rms_error;
-  out["peak_error"] = result.metrics.peak_error;
-  out["peak_control"] = result.metrics.peak_control;
-  out["saturation_time"] = result.metrics.saturation_time;
+  const TrackingMetrics& m = result.metrics;
+  out["rms_error"] = m.rms_error;
+  out["peak_error"] = m.peak_error;
+  out["peak_control"] = m.peak_control;
+  out["saturation_time"] = m.saturation_time;
+  out["schedule_clamped_time"] = m.schedule_clamped_time;
+  out["rate_limited_time"] = m.rate_limited_time;
+  out["envelope_clamped_time"] = m.envelope_clamped_time;
+  out["holding_time"] = m.holding_time;
   out["integrator_stats"] = {{"intervals", result.integrator_stats.intervals},
                              {"steps", result.integrator_stats.steps},
-                             {"rhs_evaluations", result.integrator_stats.rhs_evaluations}};
+                             {"rhs_evaluations", result.integrator_stats.rhs_evaluations},
+                             {"jacobian_evaluations", result.integrator_stats.jacobian_evaluations}};
   if (!args.csv_path.empty()) out["csv"] = args.csv_path;
   return out;
+}
+
+// Runs the scenario and writes the CSV to the already opened `csv` (when
+// csv_path is set); prints the results.
+int RunAndReport(const SimulateArgs& parsed, const CvodeOptions& cvode,
+                 lesson::LessonScenario& scenario, Integrator& integrator, std::ofstream& csv) {
+  const SimulationResult result = scenario.Run(integrator);
+  if (result.status != SimulationStatus::kCompleted) {
+    const std::string message = integrator.last_solver_message();
+    std::cerr << "lpv simulate: integration failed in the interval starting at t = "
+              << Text(FailureTime(parsed, result)) << " s: " << ToString(result.integration_status)
+              << (message.empty() ? "" : ": " + message)
+              << " (status integration_failed; metrics over the samples completed)\n";
+  }
+  if (!parsed.csv_path.empty()) {
+    // The samples recorded, also on failure (up to the failed interval).
+    WriteCsv(csv, lesson::LessonCsvTable(result.trace), 12);
+    csv.close();
+    if (!csv) ThrowInputError(kSource, "--csv", "error while writing the file", parsed.csv_path);
+  }
+  if (parsed.json) {
+    std::cout << ToJson(parsed, cvode, scenario, result, integrator).dump(2) << "\n";
+  } else {
+    PrintHuman(parsed, scenario, result, integrator);
+    if (!parsed.csv_path.empty()) std::printf("Wrote %s\n", parsed.csv_path.c_str());
+  }
+  return 0;
 }
 
 }  // namespace
@@ -199,25 +302,36 @@ int RunSimulate(const Args& args) {
   CvodeOptions cvode;
   std::unique_ptr<Integrator> integrator = MakeIntegrator(parsed, &cvode);
   lesson::LessonScenario scenario(parsed.scenario);
-  const SimulationResult result = scenario.Run(*integrator);
-  if (result.status != SimulationStatus::kCompleted) {
-    std::cerr << "lpv simulate: integration failed at t = "
-              << Text(static_cast<double>(result.failed_sample) * parsed.scenario.dt) << ": "
-              << ToString(result.integration_status) << " " << integrator->last_solver_message()
-              << "\n";
-    if (parsed.json) std::cout << ToJson(parsed, cvode, scenario, result).dump(2) << "\n";
-    return 1;
+
+  // The run keeps the lesson's N = llround(T / dt): say so when the last
+  // sample is not at T.
+  const double duration = parsed.scenario.duration;
+  const double final_time = FinalTime(scenario);
+  if (std::abs(final_time - duration) > 1e-9 * std::max(1.0, duration)) {
+    std::cerr << "lpv simulate: warning: --duration " << Text(duration)
+              << " is not a multiple of --dt " << Text(parsed.scenario.dt)
+              << ": the run has N = llround(duration / dt) = "
+              << static_cast<unsigned long long>(std::llround(duration / parsed.scenario.dt))
+              << " intervals and ends at t = " << Text(final_time) << " s\n";
   }
+
+  // Open the CSV file before simulating, so that a bad path costs no run.
+  std::ofstream csv;
   if (!parsed.csv_path.empty()) {
-    WriteCsvFile(parsed.csv_path, lesson::LessonCsvTable(result.trace), 12);
+    csv.open(parsed.csv_path);
+    if (!csv) {
+      ThrowInputError(kSource, "--csv", "cannot create the file for writing", parsed.csv_path);
+    }
   }
-  if (parsed.json) {
-    std::cout << ToJson(parsed, cvode, scenario, result).dump(2) << "\n";
-  } else {
-    PrintHuman(parsed, scenario, result);
-    if (!parsed.csv_path.empty()) std::printf("Wrote %s\n", parsed.csv_path.c_str());
+  try {
+    return RunAndReport(parsed, cvode, scenario, *integrator, csv);
+  } catch (...) {
+    if (!parsed.csv_path.empty()) {  // do not leave an empty or partial file behind
+      csv.close();
+      std::remove(parsed.csv_path.c_str());
+    }
+    throw;
   }
-  return 0;
 }
 
 }  // namespace lpv::cli

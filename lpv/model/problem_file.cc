@@ -3,16 +3,16 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <utility>
 #include <vector>
 
 #include "lpv/core/error.h"
+#include "lpv/core/input_file.h"
+#include "lpv/core/internal/json_keys.h"
 
 namespace lpv {
 
@@ -182,14 +182,7 @@ class ProblemReader {
 
 void ProblemReader::CheckKeys(const Json& object, const std::string& field,
                               const std::set<std::string>& allowed) const {
-  for (auto it = object.begin(); it != object.end(); ++it) {
-    if (allowed.count(it.key()) == 0) {
-      std::string list;
-      for (const std::string& k : allowed) list += (list.empty() ? "" : ", ") + k;
-      Fail(field.empty() ? it.key() : field + "." + it.key(), "unknown key (allowed: " + list + ")",
-           "\"" + it.key() + "\"");
-    }
-  }
+  internal::RejectUnknownKeys(object, source_, field, allowed);
 }
 
 const Json& ProblemReader::RequireObject(const Json& j, const std::string& field) const {
@@ -515,12 +508,7 @@ LpvProblem ParseProblem(const std::string& json_text, const std::string& source)
 }
 
 LpvProblem LoadProblemFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowInputError(path, "", "cannot open the problem file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) ThrowInputError(path, "", "error while reading the problem file");
-  return ParseProblem(text.str(), path);
+  return ParseProblem(ReadInputFile(path, "problem file"), path);
 }
 
 }  // namespace lpv

@@ -70,7 +70,9 @@ struct LpvProblem {
 LpvProblem ParseProblem(const std::string& json_text, const std::string& source);
 
 /// Reads `path` and parses it with ParseProblem(text, path). Throws
-/// InputError when the file cannot be read or is malformed.
+/// InputError when the file cannot be read (the message names the path and
+/// says when it does not exist, is a directory rather than a regular file,
+/// or is empty; see ReadInputFile) or is malformed.
 LpvProblem LoadProblemFile(const std::string& path);
 
 }  // namespace lpv

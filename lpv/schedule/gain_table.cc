@@ -3,12 +3,14 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <sstream>
+#include <set>
 #include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "lpv/core/error.h"
+#include "lpv/core/input_file.h"
+#include "lpv/core/internal/json_keys.h"
 #include "lpv/model/interpolation.h"
 
 namespace lpv {
@@ -92,6 +94,18 @@ std::string String(const Json& object, const char* key, const std::string& sourc
   return value.get<std::string>();
 }
 
+// Throws unless `value` is an object whose keys are all in `allowed`
+// (`field` is its path, "" for the document).
+const Json& Object(const Json& value, const std::string& source, const std::string& field,
+                   const std::set<std::string>& allowed) {
+  if (!value.is_object()) {
+    ThrowInputError(source, field.empty() ? "(document)" : field, "expected an object",
+                    value.type_name());
+  }
+  internal::RejectUnknownKeys(value, source, field, allowed);
+  return value;
+}
+
 double Number(const Json& value, const std::string& source, const std::string& field) {
   if (!value.is_number()) {
     ThrowInputError(source, field, "expected a number", value.type_name());
@@ -145,6 +159,7 @@ SignalList ReadSignals(const Json& document, const char* key, const std::string&
   signals.reserve(array.size());
   for (std::size_t i = 0; i < array.size(); ++i) {
     const std::string field = std::string(key) + "[" + std::to_string(i) + "]";
+    Object(array[i], source, field, {"name", "unit"});
     signals.push_back({String(array[i], "name", source, field),
                        String(array[i], "unit", source, field)});
   }
@@ -267,6 +282,11 @@ GainTable GainTable::FromJson(const std::string& text, const std::string& source
     ThrowInputError(source, "format", std::string("unsupported format, expected '") + kFormat + "'",
                     "'" + format + "'");
   }
+  // After the format check, so that a file of another format is reported as
+  // such rather than by its first foreign key.
+  internal::RejectUnknownKeys(
+      document, source, "",
+      {"format", "name", "version", "grid", "states", "inputs", "references", "nodes"});
   std::string name = String(document, "name", source, "");
   const Json& version_json = Member(document, "version", source, "");
   if (!version_json.is_number_integer()) {
@@ -282,6 +302,7 @@ GainTable GainTable::FromJson(const std::string& text, const std::string& source
   std::vector<GridAxis> axes;
   for (std::size_t a = 0; a < grid_json.size(); ++a) {
     const std::string field = "grid[" + std::to_string(a) + "]";
+    Object(grid_json[a], source, field, {"name", "unit", "points"});
     GridAxis axis;
     axis.name = String(grid_json[a], "name", source, field);
     axis.unit = String(grid_json[a], "unit", source, field);
@@ -300,6 +321,7 @@ GainTable GainTable::FromJson(const std::string& text, const std::string& source
   nodes.reserve(nodes_json.size());
   for (std::size_t k = 0; k < nodes_json.size(); ++k) {
     const std::string field = "nodes[" + std::to_string(k) + "]";
+    Object(nodes_json[k], source, field, {"K", "Kr", "x_trim", "u_trim"});
     GainNode node;
     node.K = ReadMatrix(nodes_json[k], "K", source, field);
     node.Kr = ReadMatrix(nodes_json[k], "Kr", source, field);
@@ -319,12 +341,7 @@ GainTable GainTable::FromJson(const std::string& text, const std::string& source
 }
 
 GainTable GainTable::Load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowInputError(path, "", "cannot open gain table file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) ThrowInputError(path, "", "error while reading gain table file");
-  return FromJson(text.str(), path);
+  return FromJson(ReadInputFile(path, "gain table file"), path);
 }
 
 void GainTable::Save(const std::string& path) const {

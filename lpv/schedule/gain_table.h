@@ -62,13 +62,17 @@ class GainTable {
   /// JSON text of the table (format "lpv-gain-table/1").
   std::string ToJson() const;
   /// Parses JSON text; `source` names the origin in error messages. Throws
-  /// InputError for invalid JSON, a missing field, a wrong JSON type, a
-  /// format other than "lpv-gain-table/1", a ragged matrix, and everything
-  /// the constructor rejects; the message names the JSON path
+  /// InputError for invalid JSON, a missing field, an unknown key at any
+  /// level (the document, grid axes, signals, nodes: a misspelt "x_trm" is
+  /// rejected as "nodes[0].x_trm: unknown key (allowed: ...)"), a wrong JSON
+  /// type, a format other than "lpv-gain-table/1", a ragged matrix, and
+  /// everything the constructor rejects; the message names the JSON path
   /// ("nodes[2].x_trim", "grid[0].points[1]").
   static GainTable FromJson(const std::string& text, const std::string& source = "gain table");
   /// File I/O. Throw InputError when the file cannot be read/written or is
-  /// malformed. Save then Load reproduces every double bit-exactly.
+  /// malformed; Load names the path and says when it does not exist, is a
+  /// directory (not a regular file) or is empty (see ReadInputFile). Save
+  /// then Load reproduces every double bit-exactly.
   static GainTable Load(const std::string& path);
   void Save(const std::string& path) const;
 

@@ -76,18 +76,33 @@ ScheduleConditioner::ScheduleConditioner(ConditionerOptions options)
   }
 }
 
-void ScheduleConditioner::Reset(const double* rho0, double t0) noexcept {
+std::uint32_t ScheduleConditioner::Reset(const double* rho0, double t0) noexcept {
+  std::uint32_t all = kConditionerOk;
   for (std::size_t j = 0; j < state_.size(); ++j) {
     const ConditionerChannel& c = options_.channels[j];
     double value = rho0[j];
-    if (!std::isfinite(value)) value = 0.5 * (c.min + c.max);
-    value = std::max(c.min, std::min(c.max, value));
+    std::uint32_t flags = kConditionerOk;
+    if (std::isnan(value)) {
+      flags |= kRawNaN | kHoldingLastValid;
+      value = 0.5 * (c.min + c.max);
+    } else if (std::isinf(value)) {
+      flags |= kRawInfinite | kHoldingLastValid;
+      value = 0.5 * (c.min + c.max);
+    } else if (value < c.min) {
+      flags |= kEnvelopeClamped;
+      value = c.min;
+    } else if (value > c.max) {
+      flags |= kEnvelopeClamped;
+      value = c.max;
+    }
     state_[j] = value;
     last_valid_[j] = value;
     last_valid_time_[j] = t0;
     rate_[j] = 0.0;
-    flags_[j] = kConditionerOk;
+    flags_[j] = flags;
+    all |= flags;
   }
+  return all;
 }
 
 std::uint32_t ScheduleConditioner::Update(double t, const ScheduleMeasurement* raw,

@@ -60,16 +60,25 @@ struct ScheduleMeasurement {
 class ScheduleConditioner {
  public:
   /// Throws InputError when !options.IsValid() (the message is IsValid's).
-  /// The filter starts at each envelope's midpoint until Reset().
+  /// The filter starts at each envelope's midpoint (flags kConditionerOk)
+  /// until Reset().
   explicit ScheduleConditioner(ConditionerOptions options);
 
   std::size_t channels() const { return options_.channels.size(); }
   const ConditionerOptions& options() const { return options_; }
 
-  /// Initialises the filter state at `rho0` (clamped to the envelope; a
-  /// non-finite value is replaced by the envelope midpoint) as the last valid
-  /// raw value at time t0 (rho0: channels() values; t0 [s]).
-  void Reset(const double* rho0, double t0) noexcept;
+  /// Initialises the filter state at `rho0` as the last valid raw value at
+  /// time t0 (rho0: channels() values; t0 [s]) and sets the rate to 0.
+  /// Nothing is changed silently; flags(j) reports what Reset did to rho0[j]
+  /// until the next Update():
+  ///   - inside [min, max]: kConditionerOk, the state is rho0[j];
+  ///   - finite but outside: the state is clamped to the nearer bound and
+  ///     kEnvelopeClamped is set;
+  ///   - NaN (kRawNaN) or +-inf (kRawInfinite): the state is the envelope
+  ///     midpoint (min + max) / 2, which also becomes the last valid value,
+  ///     and kHoldingLastValid is set.
+  /// Returns the OR of all channels' flags. noexcept, no allocation.
+  std::uint32_t Reset(const double* rho0, double t0) noexcept;
 
   /// One sample at time t: validates raw[j], updates rho_f, writes the
   /// conditioned values to filtered[j] (always finite, inside the envelope)

@@ -19,6 +19,8 @@ std::size_t SimulationOptions::steps() const {
   return static_cast<std::size_t>(std::llround(duration / dt));
 }
 
+double SimulationOptions::final_time() const { return static_cast<double>(steps()) * dt; }
+
 bool SimulationOptions::IsValid(std::string* error) const {
   auto fail = [error](const std::string& field, const std::string& problem, double value) {
     if (error != nullptr) *error = InputErrorMessage(kSource, field, problem, FormatNumber(value));
@@ -164,10 +166,10 @@ SimulationResult ClosedLoopSimulator::Run(const Eigen::VectorXd& x0) {
       trace.conditioner_flags[k] = conditioner_flags;
     }
 
-    const bool last = k == steps;
-    metrics.Add(e.data(), p_, u.data(), m_, (controller_flags & kInputSaturated) != 0,
-                last ? 0.0 : dt);
-    if (last) break;
+    if (k == steps) {  // the last sample opens no interval
+      metrics.Add(e.data(), p_, u.data(), m_, controller_flags, conditioner_flags, 0.0);
+      break;
+    }
 
     if (signals_.plant_parameters) {
       signals_.plant_parameters(t, x.data(), rho_raw.data(), rho_filtered.data(), params.data());
@@ -176,7 +178,12 @@ SimulationResult ClosedLoopSimulator::Run(const Eigen::VectorXd& x0) {
     }
     const IntegrationStatus status =
         integrator_.Advance(t, dt, u.data(), q_ == 0 ? nullptr : params.data(), x.data());
-    if (status != IntegrationStatus::kSuccess) {
+    // The sample's flags count for the interval only when it was completed
+    // (so that the metrics equal ComputeMetrics of the truncated trace).
+    const bool completed = status == IntegrationStatus::kSuccess;
+    metrics.Add(e.data(), p_, u.data(), m_, controller_flags, conditioner_flags,
+                completed ? dt : 0.0);
+    if (!completed) {
       result.status = SimulationStatus::kIntegrationFailed;
       result.integration_status = status;
       result.failed_sample = k;

@@ -57,8 +57,11 @@ struct SimulationOptions {
   /// proportional to N).
   bool record = true;
 
-  /// Number of intervals N = llround(duration / dt).
+  /// Number of intervals N = llround(duration / dt) (valid options only).
   std::size_t steps() const;
+  /// Time of the last sample, t_N = N dt [s]. It differs from `duration`
+  /// when duration is not a multiple of dt (by at most dt / 2).
+  double final_time() const;
   /// True when usable; otherwise writes the reason (naming the field and the
   /// value) to *error when error != nullptr.
   bool IsValid(std::string* error) const;
@@ -75,7 +78,9 @@ struct SimulationResult {
   SimulationStatus status = SimulationStatus::kCompleted;
   IntegrationStatus integration_status = IntegrationStatus::kSuccess;
   /// Sample whose interval failed (valid when status != kCompleted); samples
-  /// 0..failed_sample were recorded.
+  /// 0..failed_sample were recorded and are in the metrics, the failed
+  /// interval [t_k, t_k + dt] (k = failed_sample) is not counted in the
+  /// metrics' times.
   std::size_t failed_sample = 0;
   TrackingMetrics metrics;      ///< over the recorded samples.
   SimulationTrace trace;        ///< empty when options.record is false.
@@ -98,8 +103,19 @@ class ClosedLoopSimulator {
                       ClosedLoopSignals signals, SimulationOptions options);
 
   /// Runs from x(0) = x0 (n values). Resets the conditioner at the raw
-  /// schedule of t = 0 and initialises the integrator. Throws InputError for
-  /// a wrong x0 size or a non-finite entry; integration failures are a status.
+  /// schedule of t = 0 and initialises the integrator. Integration failures
+  /// are a status (SimulationStatus::kIntegrationFailed), never an exception.
+  ///
+  /// Throws, before the first sample:
+  ///  - InputError for a wrong x0 size or a non-finite entry of x0;
+  ///  - whatever integrator.Initialize(plant) throws: InputError for a plant
+  ///    with no states (both built-in integrators), and for CVODE
+  ///    std::runtime_error naming the SUNDIALS call when SUNDIALS cannot
+  ///    create its context, vectors, matrix, linear solver or memory, or
+  ///    rejects a setting (in practice: out of memory);
+  ///  - std::bad_alloc when the trace (options.record, N + 1 rows) or the
+  ///    loop's buffers cannot be allocated.
+  /// Nothing is thrown once the loop has started.
   SimulationResult Run(const Eigen::VectorXd& x0);
 
   const SimulationOptions& options() const { return options_; }

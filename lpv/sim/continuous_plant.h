@@ -37,6 +37,19 @@ class ContinuousPlant {
   /// integrator as a status.
   virtual void Derivative(double t, const double* x, const double* u, const double* p,
                           double* xdot) const noexcept = 0;
+
+  /// Optional analytic Jacobian of f with respect to x at (t, x, u, p):
+  /// writes jacobian[i + j n] = d f_i / d x_j (n x n, column-major, the
+  /// layout of an Eigen::MatrixXd and of a SUNDIALS dense matrix) and returns
+  /// true. The default returns false without writing, meaning "not
+  /// provided": implicit integrators (CVODE) then form the Jacobian by finite
+  /// differences of Derivative. Arguments as for Derivative; must not throw
+  /// or allocate; a non-finite entry is reported by the integrator as a
+  /// failure of the step (recoverable) rather than used.
+  virtual bool Jacobian(double /*t*/, const double* /*x*/, const double* /*u*/,
+                        const double* /*p*/, double* /*jacobian*/) const noexcept {
+    return false;
+  }
 };
 
 }  // namespace lpv

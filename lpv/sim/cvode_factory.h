@@ -11,7 +11,10 @@
 namespace lpv {
 
 /// Options of the CVODE integrator: BDF with Newton iteration and a dense
-/// direct linear solver (difference-quotient Jacobian). The local error test
+/// direct linear solver. The Newton matrix uses the plant's analytic
+/// ContinuousPlant::Jacobian when it provides one, otherwise forward
+/// differences of Derivative (CVODE's increment rule) computed in buffers
+/// allocated by Initialize. The local error test
 /// is |e_i| <= rtol |x_i| + atol (weighted RMS norm <= 1).
 struct CvodeOptions {
   double rtol = 1e-8;       ///< Relative tolerance, > 0 and < 1.

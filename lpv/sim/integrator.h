@@ -34,6 +34,9 @@ struct IntegratorStats {
   std::uint64_t intervals = 0;        ///< successful Advance calls.
   std::uint64_t steps = 0;            ///< internal steps taken.
   std::uint64_t rhs_evaluations = 0;  ///< calls of ContinuousPlant::Derivative.
+  /// Jacobian evaluations (analytic or by finite differences, whose
+  /// Derivative calls are counted in rhs_evaluations); 0 for explicit methods.
+  std::uint64_t jacobian_evaluations = 0;
   std::uint64_t failures = 0;         ///< Advance calls that did not succeed.
 };
 

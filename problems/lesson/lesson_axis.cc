@@ -28,4 +28,15 @@ void LessonAxisPlant::Derivative(double /*t*/, const double* x, const double* u,
   xdot[1] = -c.a * x[1] - c.b * x[0] - nonlinear + c.g * u[0];
 }
 
+bool LessonAxisPlant::Jacobian(double /*t*/, const double* x, const double* /*u*/,
+                               const double* p, double* jacobian) const noexcept {
+  const PlantCoefficients c = LessonPlantCoefficients(p[0]);
+  // Column-major: jacobian[i + 2 j] = d f_i / d x_j.
+  jacobian[0] = 0.0;                                          // d x1' / d x1
+  jacobian[1] = -c.b - 3.0 * kCubicCoefficient * x[0] * x[0];  // d x2' / d x1
+  jacobian[2] = 1.0;                                          // d x1' / d x2
+  jacobian[3] = -c.a;                                         // d x2' / d x2
+  return true;
+}
+
 }  // namespace lpv::lesson

@@ -52,6 +52,12 @@ class LessonAxisPlant final : public ContinuousPlant {
   /// derivative().
   void Derivative(double t, const double* x, const double* u, const double* p,
                   double* xdot) const noexcept override;
+  /// Exact Jacobian of Derivative (column-major 2 x 2):
+  ///   [ 0                        1       ]
+  ///   [ -b(rho) - 0.24 x1^2      -a(rho) ]
+  /// Always provided (returns true).
+  bool Jacobian(double t, const double* x, const double* u, const double* p,
+                double* jacobian) const noexcept override;
 
  private:
   SignalList states_, inputs_, parameters_;

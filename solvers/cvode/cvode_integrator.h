@@ -10,6 +10,7 @@
 #include <sundials/sundials_nvector.h>
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "lpv/sim/cvode_factory.h"
@@ -17,12 +18,18 @@
 
 namespace lpv {
 
-/// BDF + Newton + dense direct linear solver (difference-quotient Jacobian).
-/// Initialize creates the SUNContext, the serial N_Vector, the dense matrix,
-/// the dense linear solver and the CVODE memory (reused when the next plant
-/// has the same state count); Advance re-initialises CVODE at t0
-/// (CVodeReInit), sets the one-shot stop time t0 + h and integrates with
-/// CV_NORMAL, accepting CV_TSTOP_RETURN or CV_SUCCESS.
+/// BDF + Newton + dense direct linear solver with our own Jacobian routine
+/// (CVodeSetJacFn): the plant's analytic ContinuousPlant::Jacobian when it
+/// provides one, otherwise forward differences of Derivative into the dense
+/// matrix. (CVODE's built-in difference-quotient Jacobian clones an N_Vector,
+/// i.e. calls malloc, on every evaluation, and CVodeReInit forces one
+/// evaluation per control interval.)
+/// Initialize creates the SUNContext, the serial N_Vectors, the dense matrix,
+/// the dense linear solver, the CVODE memory and the Jacobian workspace
+/// (reused when the next plant has the same state count); Advance
+/// re-initialises CVODE at t0 (CVodeReInit), sets the one-shot stop time
+/// t0 + h and integrates with CV_NORMAL, accepting CV_TSTOP_RETURN or
+/// CV_SUCCESS. After Initialize, Advance calls no allocator.
 class CvodeIntegrator final : public Integrator {
  public:
   /// Throws InputError when !options.IsValid().
@@ -45,6 +52,14 @@ class CvodeIntegrator final : public Integrator {
 
  private:
   static int Rhs(double t, N_Vector y, N_Vector ydot, void* user_data);
+  /// CVLsJacFn: J = df/dy at (t, y) with fy = f(t, y); 0 on success, 1
+  /// (recoverable: CVODE retries with a smaller step) for a non-finite entry.
+  static int Jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix jacobian, void* user_data,
+                      N_Vector tmp1, N_Vector tmp2, N_Vector tmp3);
+  /// Forward differences of the plant's Derivative into `columns` (n x n,
+  /// column-major); returns false for a non-finite entry.
+  bool FiniteDifferenceJacobian(double t, const double* y, const double* fy,
+                                double* columns) noexcept;
   static void ErrorHandler(int error_code, const char* module, const char* function, char* msg,
                            void* user_data);
   void Free() noexcept;
@@ -56,6 +71,10 @@ class CvodeIntegrator final : public Integrator {
   std::vector<double> held_p_;
   SUNContext context_ = nullptr;
   N_Vector y_ = nullptr;
+  N_Vector weights_ = nullptr;  ///< CVODE's error weights, read for the increments.
+  std::vector<double> perturbed_state_;       ///< n: y with one entry perturbed.
+  std::vector<double> perturbed_derivative_;  ///< n: f at the perturbed state.
+  std::uint64_t jacobian_rhs_ = 0;  ///< Derivative calls of the finite differences.
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver solver_ = nullptr;
   void* cvode_mem_ = nullptr;

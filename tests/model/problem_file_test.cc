@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -438,6 +440,33 @@ TEST(ProblemFileTest, MissingFileIsAnInputError) {
     EXPECT_THAT(std::string(e.what()), HasSubstr(path));
     EXPECT_THAT(std::string(e.what()), HasSubstr("cannot open"));
   }
+}
+
+TEST(ProblemFileTest, DirectoryIsNotARegularFile) {
+  // Reading a directory as a stream yields no text; the loader must say what
+  // is wrong with the path instead of "invalid JSON ... unexpected end".
+  const std::string dir = std::string(LPV_SOURCE_DIR) + "/problems";
+  try {
+    LoadProblemFile(dir);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_THAT(what, HasSubstr(dir + ": cannot read the problem file: the path is not a regular "
+                                      "file (it is a directory)"));
+    EXPECT_THAT(what, ::testing::Not(HasSubstr("JSON")));
+  }
+}
+
+TEST(ProblemFileTest, EmptyFileSaysItIsEmpty) {
+  const std::string path = ::testing::TempDir() + "lpv_problem_file_empty_test.json";
+  { std::ofstream out(path, std::ios::trunc); }
+  try {
+    LoadProblemFile(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr(path + ": the problem file is empty"));
+  }
+  std::remove(path.c_str());
 }
 
 }  // namespace

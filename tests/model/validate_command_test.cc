@@ -77,6 +77,16 @@ TEST(ValidateCommandTest, BadFileExitsTwoNamingTheField) {
   EXPECT_EQ(r.out, "");
 }
 
+TEST(ValidateCommandTest, DirectoryExitsTwoSayingItIsNotARegularFile) {
+  const std::string dir = std::string(LPV_SOURCE_DIR) + "/problems";
+  const RunResult r = RunValidate(Quoted(dir));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr(dir + ": cannot read the problem file: the path is not a regular "
+                                     "file (it is a directory)"));
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("unexpected end of input")));
+  EXPECT_EQ(r.out, "");
+}
+
 TEST(ValidateCommandTest, UsageErrorsExitTwo) {
   EXPECT_EQ(RunValidate("").status, 2);
   const RunResult unknown = RunValidate(Quoted(kSpring) + " --frobnicate");

@@ -96,7 +96,48 @@ TEST(LessonScenarioTest, CvodeMatchesTheLessonsPrintedMetrics) {
               result.metrics.rms_error - reference.rms_error,
               result.metrics.peak_error - reference.peak_error,
               result.metrics.peak_control - reference.peak_control);
+  // Measured with the plant's analytic Jacobian (and identically with the
+  // finite-difference Jacobian it replaced): rms +1.808e-07, peak error
+  // +2.955e-08, peak control -6.414e-07. The Jacobian only steers the
+  // Newton iteration; the error test fixes the accuracy.
+  EXPECT_NEAR(result.metrics.rms_error, reference.rms_error, 1e-6);
+  EXPECT_NEAR(result.metrics.peak_error, reference.peak_error, 1e-6);
+  EXPECT_NEAR(result.metrics.peak_control, reference.peak_control, 1e-6);
+  // One Jacobian evaluation per interval at least (CVodeReInit forces it);
+  // the lesson's plant provides it analytically, so the 165159 steps cost
+  // 305175 Derivative calls (345175 with finite differences).
+  EXPECT_GE(result.integrator_stats.jacobian_evaluations, 20000u);
   EXPECT_TRUE(result.trace.samples() == 0);  // record = false keeps no trace
+}
+
+TEST(LessonScenarioTest, AxisJacobianIsTheDerivativesExactJacobian) {
+  LessonAxisPlant plant;
+  const double u[1] = {1.5};
+  double jacobian[4] = {};
+  for (const double rho : {0.0, 0.37, 1.0}) {
+    for (const double x1 : {-2.0, 0.0, 0.3, 1.7}) {
+      const double x[2] = {x1, -0.4};
+      const double p[1] = {rho};
+      ASSERT_TRUE(plant.Jacobian(0.0, x, u, p, jacobian));
+      // Central differences with step 1e-5: the cubic term's truncation
+      // error is 0.08 * h^2 = 8e-12 and the rounding about 1e-16 / 1e-5 =
+      // 1e-11 for |f| < 10, so 1e-9 separates a correct Jacobian from a
+      // wrong one (for instance a missing 3 x1^2 factor) with room.
+      const double h = 1e-5;
+      for (int j = 0; j < 2; ++j) {
+        double plus[2] = {x[0], x[1]}, minus[2] = {x[0], x[1]};
+        plus[j] += h;
+        minus[j] -= h;
+        double f_plus[2], f_minus[2];
+        plant.Derivative(0.0, plus, u, p, f_plus);
+        plant.Derivative(0.0, minus, u, p, f_minus);
+        for (int i = 0; i < 2; ++i) {
+          EXPECT_NEAR(jacobian[i + 2 * j], (f_plus[i] - f_minus[i]) / (2.0 * h), 1e-9)
+              << "d f" << i << " / d x" << j << " at rho " << rho << ", x1 " << x1;
+        }
+      }
+    }
+  }
 }
 
 struct Case {

@@ -243,6 +243,53 @@ TEST(GainTableTest, MalformedJsonNamesTheField) {
               AllOf(HasSubstr("table.json"), HasSubstr("nodes[4].Kr"), HasSubstr("got 2x1")));
 }
 
+TEST(GainTableTest, UnknownKeysAreRejectedAtEveryLevel) {
+  // A misspelt key must not be ignored: the message names the path of the key
+  // and the key itself, and lists the allowed keys.
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["nodes"][2]["x_trm"] = {0.0, 0.0}; }),
+              AllOf(HasSubstr("table.json: nodes[2].x_trm: unknown key"),
+                    HasSubstr("allowed: K, Kr, u_trim, x_trim"), HasSubstr("got \"x_trm\"")));
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["refrences"] = nlohmann::json::array(); }),
+              AllOf(HasSubstr("table.json: refrences: unknown key"),
+                    HasSubstr("got \"refrences\"")));
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["grid"][1]["unts"] = "m"; }),
+              AllOf(HasSubstr("table.json: grid[1].unts: unknown key"),
+                    HasSubstr("allowed: name, points, unit")));
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["states"][1]["sign"] = -1; }),
+              AllOf(HasSubstr("table.json: states[1].sign: unknown key"),
+                    HasSubstr("allowed: name, unit")));
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["inputs"][0]["Unit"] = "rad"; }),
+              HasSubstr("table.json: inputs[0].Unit: unknown key"));
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["references"][0]["nam"] = "x"; }),
+              HasSubstr("table.json: references[0].nam: unknown key"));
+  // Elements that are not objects are a type error naming the element.
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["nodes"][3] = 1.0; }),
+              AllOf(HasSubstr("table.json: nodes[3]: expected an object"), HasSubstr("number")));
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["states"][0] = "q"; }),
+              AllOf(HasSubstr("table.json: states[0]: expected an object"), HasSubstr("string")));
+  // The unedited document is still accepted (the allowed lists are complete).
+  EXPECT_EQ(ErrorAfterEdit([](nlohmann::json&) {}), "<no error>");
+}
+
+TEST(GainTableTest, LoadOfADirectoryOrAnEmptyFileSaysSo) {
+  // A directory opens as a stream that reads as empty; the message must say
+  // that the path is not a regular file, not "invalid JSON".
+  const std::string dir = ::testing::TempDir();
+  const std::string dir_error = ErrorOf([&] { GainTable::Load(dir); });
+  EXPECT_THAT(dir_error, AllOf(HasSubstr(dir), HasSubstr("not a regular file"),
+                               HasSubstr("directory")));
+  EXPECT_THAT(dir_error, ::testing::Not(HasSubstr("JSON")));
+
+  // One file name per test (CTest runs each test in its own process).
+  const std::string empty = ::testing::TempDir() + "lpv_gain_table_load_empty_test.json";
+  std::FILE* file = std::fopen(empty.c_str(), "w");
+  ASSERT_NE(file, nullptr);
+  std::fclose(file);
+  EXPECT_THAT(ErrorOf([&] { GainTable::Load(empty); }),
+              AllOf(HasSubstr(empty), HasSubstr("gain table file is empty")));
+  std::remove(empty.c_str());
+}
+
 TEST(GainTableTest, LoadOfMissingFileNamesThePath) {
   const std::string path = ::testing::TempDir() + "no_such_dir_lpv/absent_table.json";
   EXPECT_THAT(ErrorOf([&] { GainTable::Load(path); }),

@@ -208,6 +208,57 @@ TEST(ScheduleConditionerTest, ClampsToEnvelopeAndNormalises) {
   EXPECT_EQ(conditioner.filtered(0), 2.0);
 }
 
+// Reset never changes rho0 silently: a clamped or replaced initial value is
+// flagged per channel (and in the return value) until the next Update.
+TEST(ScheduleConditionerTest, ResetFlagsClampedAndNonFiniteInitialValues) {
+  ConditionerOptions options = LessonOptions();
+  ConditionerChannel second = options.channels[0];
+  second.name = "speed";
+  second.min = 10.0;
+  second.max = 50.0;
+  options.channels.push_back(second);
+  ScheduleConditioner conditioner(options);
+  struct Case {
+    double rho0;
+    double expected_state;
+    std::uint32_t expected_flags;
+  };
+  // Channel 0 runs through every case while channel 1 stays valid at 30.
+  const std::vector<Case> cases{
+      {0.25, 0.25, kConditionerOk},
+      {0.0, 0.0, kConditionerOk},  // the bounds themselves are inside
+      {1.0, 1.0, kConditionerOk},
+      {1.7, 1.0, kEnvelopeClamped},
+      {-0.2, 0.0, kEnvelopeClamped},
+      {kNaN, 0.5, kRawNaN | kHoldingLastValid},
+      {kInf, 0.5, kRawInfinite | kHoldingLastValid},
+      {-kInf, 0.5, kRawInfinite | kHoldingLastValid},
+  };
+  for (const Case& c : cases) {
+    const double rho0[2] = {c.rho0, 30.0};
+    const std::uint32_t all = conditioner.Reset(rho0, 1.5);
+    EXPECT_EQ(conditioner.flags(0), c.expected_flags) << "rho0 = " << c.rho0;
+    EXPECT_EQ(conditioner.flags(1), kConditionerOk) << "rho0 = " << c.rho0;
+    EXPECT_EQ(all, c.expected_flags) << "rho0 = " << c.rho0;
+    EXPECT_EQ(conditioner.filtered(0), c.expected_state) << "rho0 = " << c.rho0;
+    EXPECT_EQ(conditioner.filtered(1), 30.0);
+    EXPECT_EQ(conditioner.rate(0), 0.0);
+    EXPECT_EQ(conditioner.last_valid_time(0), 1.5);
+  }
+  // Both channels bad: the return value ORs them, flags stay per channel.
+  const double both[2] = {kNaN, 99.0};
+  EXPECT_EQ(conditioner.Reset(both, 0.0), kRawNaN | kHoldingLastValid | kEnvelopeClamped);
+  EXPECT_EQ(conditioner.flags(0), kRawNaN | kHoldingLastValid);
+  EXPECT_EQ(conditioner.flags(1), kEnvelopeClamped);
+  EXPECT_EQ(conditioner.filtered(1), 50.0);
+  // The next valid Update replaces the Reset flags with its own.
+  const ScheduleMeasurement raw[2] = {{0.5, 0.002}, {50.0, 0.002}};
+  double filtered[2];
+  EXPECT_EQ(conditioner.Update(0.002, raw, filtered), kConditionerOk);
+  EXPECT_EQ(conditioner.flags(0), kConditionerOk);
+  EXPECT_EQ(conditioner.flags(1), kConditionerOk);
+}
+
 // A fault scenario: raw steps 0.3 -> 0.6 at k = 1, faults for k in
 // [100, 300), then valid raw value 0.7 from k = 300. While faulted the filter
 // must follow exactly what a conditioner fed 0.6 would do.

@@ -56,9 +56,10 @@ class FailingIntegrator final : public Integrator {
   int calls_ = 0;
 };
 
-// Table on rho in {0, 1}: K = k(rho) with k(0) = 1, k(1) = 3 (so the
-// interpolated gain is 1 + 2 rho), Kr = K (u = K (r - x)), zero trim.
-std::shared_ptr<const GainTable> MakeTable() {
+// Table on rho in {0, top} (top = 1 by default): K = k(rho) with k(0) = 1,
+// k(top) = 3 (for top = 1 the interpolated gain is 1 + 2 rho), Kr = K
+// (u = K (r - x)), zero trim.
+std::shared_ptr<const GainTable> MakeTable(double top = 1.0) {
   std::vector<GainNode> nodes(2);
   for (int i = 0; i < 2; ++i) {
     const double k = 1.0 + 2.0 * i;
@@ -68,7 +69,7 @@ std::shared_ptr<const GainTable> MakeTable() {
     nodes[i].u_trim = Eigen::VectorXd::Zero(1);
   }
   return std::make_shared<const GainTable>(
-      "drift", 1, RectilinearGrid({GridAxis{"rho", "1", {0.0, 1.0}}}, "test grid"), Names({"x"}),
+      "drift", 1, RectilinearGrid({GridAxis{"rho", "1", {0.0, top}}}, "test grid"), Names({"x"}),
       Names({"u"}), Names({"r"}), std::move(nodes));
 }
 
@@ -164,6 +165,46 @@ TEST(ClosedLoopSimulatorTest, FollowsTheSampledDataLoopOfTheLesson) {
   EXPECT_EQ(result.integrator_stats.intervals, 100u);  // no integration after the last sample
 }
 
+TEST(ClosedLoopSimulatorTest, ScheduleClampAndConditionerTimesFollowTheFlags) {
+  // A table whose grid covers only rho in [0, 0.405] of the envelope [0, 1]:
+  // once the conditioned schedule passes 0.405 the controller clamps it.
+  DriftPlant plant;
+  ScheduleConditioner conditioner{Conditioner(0.01)};
+  ScheduledController controller{MakeTable(0.405), Limits(0.3)};
+  Rk4Integrator rk4;
+  SimulationOptions options;
+  options.dt = 0.01;
+  options.duration = 3.0;
+  ClosedLoopSimulator simulator(plant, conditioner, controller, rk4, Signals(), options);
+  const SimulationResult result = simulator.Run(Eigen::VectorXd::Zero(1));
+  ASSERT_EQ(result.status, SimulationStatus::kCompleted);
+
+  // Written out: after the raw step 0 -> 1 at t = 0.3 s the filter asks for
+  // (1 - rho_f) / 0.5 > 0.2 until rho_f = 0.9, so the rate limit (0.2 /s)
+  // is active on every sample k = 30..299 that opens an interval, and
+  // rho_f = 0.002 (k - 29) > 0.405 from k = 232 (no sample near the edge).
+  int rate_limited = 0, clamped = 0;
+  double rho_f = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double raw = k * 0.01 < 0.3 ? 0.0 : 1.0;
+    const double requested = (raw - rho_f) / 0.5;
+    rate_limited += std::abs(requested) > 0.2 ? 1 : 0;
+    rho_f = Clamp(rho_f + 0.01 * Clamp(requested, -0.2, 0.2), 0.0, 1.0);
+    clamped += rho_f > 0.405 ? 1 : 0;
+  }
+  EXPECT_EQ(rate_limited, 270);
+  EXPECT_EQ(clamped, 68);
+  // The times are dt times those counts (sums of 0.01: 1e-12).
+  EXPECT_NEAR(result.metrics.rate_limited_time, 2.70, 1e-12);
+  EXPECT_NEAR(result.metrics.schedule_clamped_time, 0.68, 1e-12);
+  EXPECT_EQ(result.metrics.envelope_clamped_time, 0.0);
+  EXPECT_EQ(result.metrics.holding_time, 0.0);
+  // And they are the recomputation from the recorded flags.
+  const TrackingMetrics recomputed = ComputeMetrics(result.trace, 0.01);
+  EXPECT_EQ(recomputed.rate_limited_time, result.metrics.rate_limited_time);
+  EXPECT_EQ(recomputed.schedule_clamped_time, result.metrics.schedule_clamped_time);
+}
+
 TEST(ClosedLoopSimulatorTest, PlantParametersAndEndogenousSchedule) {
   Fixture f;
   ClosedLoopSignals signals = Signals();
@@ -205,6 +246,14 @@ TEST(ClosedLoopSimulatorTest, IntegrationFailureIsAStatusAndTruncatesTheTrace) {
   EXPECT_EQ(result.trace.samples(), 8u);
   EXPECT_EQ(result.trace.state.rows(), 8);
   EXPECT_EQ(result.metrics.samples, 8u);
+  // The held input saturates on every sample (|K (r - x)| >= 1 > 0.3), but
+  // only the 7 completed intervals count, as in the recomputation from the
+  // truncated trace (the failed interval [0.07, 0.08] was never simulated).
+  EXPECT_NEAR(result.metrics.saturation_time, 0.07, 1e-12);
+  const TrackingMetrics recomputed = ComputeMetrics(result.trace, 0.01);
+  EXPECT_EQ(recomputed.saturation_time, result.metrics.saturation_time);
+  EXPECT_EQ(recomputed.rate_limited_time, result.metrics.rate_limited_time);
+  EXPECT_EQ(recomputed.rms_error, result.metrics.rms_error);
 }
 
 TEST(ClosedLoopSimulatorTest, NoRecordingKeepsMetricsOnly) {

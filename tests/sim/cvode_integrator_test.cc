@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <string>
@@ -106,12 +109,23 @@ ZohComparison CompareWithExactZoh(const Eigen::MatrixXd& a, const Eigen::MatrixX
   return result;
 }
 
-// Error bound used below: CVODE keeps each local error under
-// rtol |x| + atol (weighted RMS norm); over many re-initialised intervals of
-// a stable plant these local errors add up but are damped, so the global
-// error stays within a modest multiple of the per-step tolerance. We allow
-// kGlobalFactor = 100 times rtol * max|x| + atol.
-constexpr double kGlobalFactor = 100.0;
+// Error bound used below: kGlobalFactor times rtol * max|x| + atol. CVODE
+// controls only the local error of each internal step (weighted RMS norm
+// <= 1, i.e. about rtol |x| + atol per step); the global error after
+// thousands of steps is their sum propagated through the plant, which has
+// no a-priori bound in terms of the tolerances alone. So the factor is
+// measured, not derived. Measured ratios max_k |x_cvode - x_exact|_inf /
+// (rtol max|x| + atol) (SUNDIALS 6.4.1, x86-64, Release and ASan builds alike;
+// printed by the tests below):
+//   lightly damped oscillator, rtol 1e-8:   14.9  (9747 steps, 400 intervals)
+//   3-state plant, rtol 1e-5 / 1e-7 / 1e-9: 11.9 / 10.0 / 14.7
+//   stiff plant (ratio 1e4), rtol 1e-8:      3.7
+// The largest is 14.9. We allow 30: twice the largest measurement, for a
+// different step sequence (another SUNDIALS patch release, compiler or libm
+// rounding) while a systematic error (a wrong Jacobian sign that still
+// converges, a wrong hold of u, one interval lost) is much larger than that
+// and still fails.
+constexpr double kGlobalFactor = 30.0;
 
 TEST(CvodeIntegratorTest, MatchesExactZohOfALightlyDampedOscillator) {
   Eigen::MatrixXd a(2, 2), b(2, 1);
@@ -122,8 +136,8 @@ TEST(CvodeIntegratorTest, MatchesExactZohOfALightlyDampedOscillator) {
   options.atol = 1e-10;
   const ZohComparison c = CompareWithExactZoh(a, b, 0.05, 400, options);
   const double bound = kGlobalFactor * (options.rtol * c.max_state + options.atol);
-  std::printf("oscillator: max error %.3e (bound %.3e), %llu steps / %llu intervals\n", c.max_error,
-              bound, static_cast<unsigned long long>(c.stats.steps),
+  std::printf("oscillator: max error %.3e (bound %.3e, ratio %.3f), %llu steps / %llu intervals\n",
+              c.max_error, bound, c.max_error / (options.rtol * c.max_state + options.atol), static_cast<unsigned long long>(c.stats.steps),
               static_cast<unsigned long long>(c.stats.intervals));
   EXPECT_LE(c.max_error, bound);
   EXPECT_EQ(c.stats.intervals, 400u);
@@ -141,6 +155,8 @@ TEST(CvodeIntegratorTest, ErrorShrinksWithTheTolerance) {
     options.atol = rtol * 1e-2;
     const ZohComparison c = CompareWithExactZoh(a, b, 0.1, 200, options);
     const double bound = kGlobalFactor * (options.rtol * c.max_state + options.atol);
+    std::printf("3-state, rtol %.0e: max error %.3e, ratio to rtol max|x| + atol %.3f\n", rtol,
+                c.max_error, c.max_error / (options.rtol * c.max_state + options.atol));
     EXPECT_LE(c.max_error, bound) << "rtol " << rtol;
     if (previous > 0.0) {
       // 100x tighter tolerances must buy at least 10x smaller errors.
@@ -163,8 +179,8 @@ TEST(CvodeIntegratorTest, MatchesExactZohOfAStiffPlant) {
   const int samples = 40;
   const ZohComparison c = CompareWithExactZoh(a, b, h, samples, options);
   const double bound = kGlobalFactor * (options.rtol * c.max_state + options.atol);
-  std::printf("stiff: max error %.3e (bound %.3e), %llu steps, %llu rhs / %d intervals\n",
-              c.max_error, bound, static_cast<unsigned long long>(c.stats.steps),
+  std::printf("stiff: max error %.3e (bound %.3e, ratio %.3f), %llu steps, %llu rhs / %d intervals\n",
+              c.max_error, bound, c.max_error / (options.rtol * c.max_state + options.atol), static_cast<unsigned long long>(c.stats.steps),
               static_cast<unsigned long long>(c.stats.rhs_evaluations), samples);
   EXPECT_LE(c.max_error, bound);
   // Each held-input change excites the fast mode, so every interval starts
@@ -224,6 +240,108 @@ TEST(CvodeIntegratorTest, ReinitialisesForAnotherPlant) {
   EXPECT_NEAR(y, 1.0 - std::exp(-2.0), 1e-6);
   EXPECT_EQ(cvode->stats().intervals, 1u);  // statistics restart at Initialize
   EXPECT_STREQ(cvode->name(), "cvode");
+}
+
+// The lesson's axis x1' = x2, x2' = -a x2 - b x1 - 0.08 x1^3 + g u with its
+// coefficients at p = rho, and an analytic Jacobian that counts its calls
+// (optionally NaN, to exercise the failure path).
+class CountingAxisPlant final : public ContinuousPlant {
+ public:
+  explicit CountingAxisPlant(bool provide_jacobian, bool nan_jacobian = false)
+      : provide_jacobian_(provide_jacobian),
+        nan_jacobian_(nan_jacobian),
+        states_(Names("x", 2)),
+        inputs_(Names("u", 1)),
+        parameters_(Names("rho", 1)) {}
+  const SignalList& states() const override { return states_; }
+  const SignalList& inputs() const override { return inputs_; }
+  const SignalList& parameters() const override { return parameters_; }
+  void Derivative(double, const double* x, const double* u, const double* p,
+                  double* xdot) const noexcept override {
+    const double a = 0.8 + 0.7 * p[0], b = 1.4 - 0.5 * p[0], g = 1.0 / (1.0 + 0.8 * p[0]);
+    xdot[0] = x[1];
+    xdot[1] = -a * x[1] - b * x[0] - 0.08 * x[0] * x[0] * x[0] + g * u[0];
+  }
+  bool Jacobian(double, const double* x, const double*, const double* p,
+                double* jacobian) const noexcept override {
+    if (!provide_jacobian_) return false;
+    ++jacobian_calls_;
+    const double a = 0.8 + 0.7 * p[0], b = 1.4 - 0.5 * p[0];
+    jacobian[0] = 0.0;
+    jacobian[1] = nan_jacobian_ ? std::numeric_limits<double>::quiet_NaN()
+                                : -b - 0.24 * x[0] * x[0];
+    jacobian[2] = 1.0;
+    jacobian[3] = -a;
+    return true;
+  }
+  std::uint64_t jacobian_calls() const { return jacobian_calls_; }
+
+ private:
+  bool provide_jacobian_, nan_jacobian_;
+  mutable std::uint64_t jacobian_calls_ = 0;
+  SignalList states_, inputs_, parameters_;
+};
+
+// Runs `samples` intervals of 0.01 s with a varying held input and parameter.
+std::vector<double> RunAxis(const ContinuousPlant& plant, Integrator& integrator, int samples) {
+  integrator.Initialize(plant);
+  std::vector<double> trajectory;
+  double x[2] = {0.5, 0.0};
+  for (int k = 0; k < samples; ++k) {
+    const double t = 0.01 * k;
+    const double u[1] = {2.0 * std::sin(1.3 * t) + ((k / 50) % 2 == 0 ? 1.0 : -1.0)};
+    const double p[1] = {0.5 + 0.4 * std::sin(0.7 * t)};
+    EXPECT_EQ(integrator.Advance(t, 0.01, u, p, x), IntegrationStatus::kSuccess) << k;
+    trajectory.push_back(x[0]);
+    trajectory.push_back(x[1]);
+  }
+  return trajectory;
+}
+
+TEST(CvodeIntegratorTest, UsesThePlantsAnalyticJacobianWhenProvided) {
+  CountingAxisPlant analytic(true);
+  const std::unique_ptr<Integrator> cvode = MakeCvodeIntegrator();
+  const std::vector<double> with_jacobian = RunAxis(analytic, *cvode, 500);
+  const IntegratorStats stats = cvode->stats();
+  // CVodeReInit forces one Jacobian evaluation per interval, at least.
+  EXPECT_GE(stats.jacobian_evaluations, 500u);
+  EXPECT_EQ(analytic.jacobian_calls(), stats.jacobian_evaluations);
+
+  // Without an analytic Jacobian: our forward differences (2 extra
+  // Derivative calls per evaluation, counted in rhs_evaluations).
+  CountingAxisPlant differences(false);
+  const std::vector<double> with_differences = RunAxis(differences, *cvode, 500);
+  EXPECT_EQ(differences.jacobian_calls(), 0u);
+  EXPECT_GE(cvode->stats().jacobian_evaluations, 500u);
+  EXPECT_GE(cvode->stats().rhs_evaluations, cvode->stats().steps + 2 * 500u);
+  // The Jacobian only steers the Newton iteration, not the error test: each
+  // trajectory is within kGlobalFactor (rtol max|x| + atol) of the exact one
+  // (defaults rtol 1e-8, atol 1e-10; |x| < 2 here), so they differ by at
+  // most twice that. Measured: 3.1e-12 (the two Newton iterations converge
+  // to nearly the same BDF solution).
+  const double bound = 2.0 * kGlobalFactor * (1e-8 * 2.0 + 1e-10);
+  ASSERT_EQ(with_jacobian.size(), with_differences.size());
+  double max_difference = 0.0;
+  for (std::size_t i = 0; i < with_jacobian.size(); ++i) {
+    max_difference = std::max(max_difference, std::abs(with_jacobian[i] - with_differences[i]));
+  }
+  std::printf("axis: analytic vs finite-difference Jacobian: max |dx| %.3e\n", max_difference);
+  EXPECT_LE(max_difference, bound);
+}
+
+TEST(CvodeIntegratorTest, NonFiniteJacobianIsAStatus) {
+  CountingAxisPlant broken(true, true);
+  const std::unique_ptr<Integrator> cvode = MakeCvodeIntegrator();
+  cvode->Initialize(broken);
+  double x[2] = {0.5, 0.0};
+  const double u[1] = {1.0}, p[1] = {0.5};
+  const IntegrationStatus status = cvode->Advance(0.0, 0.01, u, p, x);
+  // CVODE treats each recoverable Jacobian failure as a failed nonlinear
+  // solve, retries with smaller steps, then gives up (CV_CONV_FAILURE):
+  // reported as a status, never used as a matrix.
+  EXPECT_EQ(status, IntegrationStatus::kConvergenceFailure) << ToString(status);
+  EXPECT_EQ(cvode->stats().failures, 1u);
+  EXPECT_GT(broken.jacobian_calls(), 0u);
 }
 
 TEST(CvodeIntegratorTest, RejectsBadOptions) {
