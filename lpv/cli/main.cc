@@ -14,7 +14,7 @@ void PrintUsage(std::ostream& out) {
   out << "usage: lpv COMMAND [ARGS...]\n"
          "commands:\n"
          "  simulate lesson [--nodes 0,0.5,1] [--integrator rk4|cvode] [--dt 0.002]\n"
-         "                  [--duration 40] [--csv FILE] [--json]\n"
+         "                  [--duration 40] [--csv FILE] [--json] [--rtol 1e-8] [--atol 1e-10]\n"
          "      the lesson's scheduled second-order axis (sampled-data loop)\n"
          "  validate FILE [--json]\n"
          "      load an lpv-problem/1 file with every check of FORMATS.md\n"
