@@ -6,6 +6,8 @@ file(GLOB LPV_MODULE_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/lpv/model/*.cc
      ${PROJECT_SOURCE_DIR}/lpv/schedule/*.cc
      ${PROJECT_SOURCE_DIR}/lpv/sim/*.cc
+     ${PROJECT_SOURCE_DIR}/lpv/lmi/*.cc
+     ${PROJECT_SOURCE_DIR}/solvers/csdp/*.cc
      ${PROJECT_SOURCE_DIR}/solvers/cvode/*.cc
      ${PROJECT_SOURCE_DIR}/problems/*/*.cc)
 
@@ -23,6 +25,21 @@ target_link_libraries(lpv
           SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
           PkgConfig::IPOPT)
 target_compile_definitions(lpv PRIVATE LPV_VERSION_STRING="${PROJECT_VERSION}")
+
+# CSDP (Debian libsdp-dev) for the second-opinion SDP backend in solvers/csdp.
+# The shared libsdp is required: solvers/csdp/csdp_solver.cc replaces its
+# initparams() and user_exit() hooks, which libsdp.so calls through its PLT
+# (the Debian libsdp.a is not position-independent either). libsdp.so needs
+# LAPACK and BLAS (ldd: liblapack, libblas, libm; no OpenMP); its headers need
+# no compile definitions (Debian's blockmat.h uses int indices, no NOSHORTS).
+find_path(CSDP_INCLUDE_DIR csdp/declarations.h)
+find_library(CSDP_LIBRARY NAMES libsdp.so sdp)
+find_package(LAPACK REQUIRED)
+if(NOT CSDP_INCLUDE_DIR OR NOT CSDP_LIBRARY)
+  message(FATAL_ERROR "CSDP (libsdp-dev) not found: headers ${CSDP_INCLUDE_DIR}, library ${CSDP_LIBRARY}")
+endif()
+target_include_directories(lpv SYSTEM PRIVATE ${CSDP_INCLUDE_DIR})
+target_link_libraries(lpv PRIVATE ${CSDP_LIBRARY} ${LAPACK_LIBRARIES} ${CMAKE_DL_LIBS} m)
 
 # The command-line program.
 file(GLOB LPV_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lpv/cli/*.cc)

@@ -1,0 +1,78 @@
+// The solver interface for LMI problems and the result it returns.
+//
+// A backend (solvers/<name>/) turns an LmiProblem into its own form (an NLP
+// for Ipopt, an SDP for CSDP/SDPA) and returns an LmiSolution: the solver's
+// status and raw details. A solver's status is never a verdict: verdicts come
+// from the independent checks of the analysis layer (DESIGN.md).
+#ifndef LPV_LMI_LMI_SOLVER_H_
+#define LPV_LMI_LMI_SOLVER_H_
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lpv/lmi/lmi_problem.h"
+
+namespace lpv {
+
+struct LmiSolution;
+
+/// What the solver reports (not a verdict).
+enum class SolverStatus {
+  kNotSet = 0,          ///< no solve has run
+  kSolved,              ///< converged to an optimum within tolerance
+  kPrimalInfeasible,    ///< the solver reports the LMI set empty
+  kDualInfeasible,      ///< the solver reports the objective unbounded below
+  kIterationLimit,
+  kTimeLimit,
+  kNumericalFailure,    ///< lost accuracy, or NaN/inf in an evaluation
+  kInvalidProblem,      ///< the backend cannot take this problem
+  kNotAvailable,        ///< the backend is not built into this library
+};
+
+/// Short lower_snake name of a status ("solved", "primal_infeasible", ...).
+const char* SolverStatusName(SolverStatus status);
+
+struct LmiSolveOptions {
+  int max_iterations = 500;
+  double time_limit_seconds = std::numeric_limits<double>::infinity();
+  double tolerance = 1e-8;  ///< relative optimality / feasibility tolerance
+  bool verbose = false;     ///< solver's own log on stdout
+  /// Optional starting point (same problem structure): x and duals.
+  const LmiSolution* warm_start = nullptr;
+};
+
+struct LmiSolution {
+  SolverStatus status = SolverStatus::kNotSet;
+  Eigen::VectorXd x;  ///< decision scalars (num_scalars())
+  /// Dual matrices Z_i >= 0, one per LMI constraint (same order as
+  /// problem.lmis()), when the backend provides them; empty otherwise.
+  std::vector<Eigen::MatrixXd> lmi_duals;
+  /// Multipliers of the equality constraints (one per scalar equation, in the
+  /// order of LmiProblem::EqualityRows()), when provided.
+  Eigen::VectorXd equality_duals;
+  double primal_objective = std::numeric_limits<double>::quiet_NaN();
+  double dual_objective = std::numeric_limits<double>::quiet_NaN();
+  int iterations = 0;
+  double seconds = 0.0;       ///< wall time of the solve
+  std::string solver;         ///< backend name
+  std::string raw_status;     ///< the backend's own status text/code
+};
+
+class LmiSolver {
+ public:
+  virtual ~LmiSolver() = default;
+  virtual std::string name() const = 0;
+  /// False when the backend was not compiled in; Solve then returns kNotAvailable.
+  virtual bool available() const = 0;
+  /// Solves `problem`. Never throws for numerical outcomes (statuses); throws
+  /// InputError for options that are invalid (negative limits, NaN tolerance).
+  virtual LmiSolution Solve(const LmiProblem& problem, const LmiSolveOptions& options) = 0;
+};
+
+}  // namespace lpv
+
+#endif  // LPV_LMI_LMI_SOLVER_H_
