@@ -77,6 +77,19 @@ void ParameterMatrix::CheckEntries(const Eigen::MatrixXd& m, const std::string& 
   }
 }
 
+void ParameterMatrix::CheckMatrixList(const std::vector<Eigen::MatrixXd>& list,
+                                      const std::string& name) {
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string field = name + "[" + std::to_string(i) + "]";
+    if (list[i].rows() != list[0].rows() || list[i].cols() != list[0].cols()) {
+      ThrowInputError(kSource, field,
+                      "size differs from " + name + "[0] (" + SizeText(list[0]) + ")",
+                      SizeText(list[i]));
+    }
+    CheckEntries(list[i], field);
+  }
+}
+
 ParameterMatrix ParameterMatrix::Constant(Eigen::MatrixXd value) {
   CheckEntries(value, "value");
   ParameterMatrix m;
@@ -126,15 +139,7 @@ ParameterMatrix ParameterMatrix::Polynomial(std::size_t n_parameters,
 ParameterMatrix ParameterMatrix::Polytopic(std::vector<Eigen::MatrixXd> vertices) {
   if (vertices.empty())
     ThrowInputError(kSource, "vertices", "a polytope needs at least one vertex");
-  for (std::size_t i = 0; i < vertices.size(); ++i) {
-    const std::string field = "vertices[" + std::to_string(i) + "]";
-    if (vertices[i].rows() != vertices[0].rows() || vertices[i].cols() != vertices[0].cols()) {
-      ThrowInputError(kSource, field,
-                      "size differs from vertices[0] (" + SizeText(vertices[0]) + ")",
-                      SizeText(vertices[i]));
-    }
-    CheckEntries(vertices[i], field);
-  }
+  CheckMatrixList(vertices, "vertices");
   ParameterMatrix m;
   m.form_ = Form::kPolytopic;
   m.rows_ = vertices[0].rows();
@@ -151,14 +156,7 @@ ParameterMatrix ParameterMatrix::Gridded(RectilinearGrid grid,
                     "expected one matrix per grid point (" + std::to_string(grid.size()) + ")",
                     std::to_string(values.size()));
   }
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const std::string field = "values[" + std::to_string(i) + "]";
-    if (values[i].rows() != values[0].rows() || values[i].cols() != values[0].cols()) {
-      ThrowInputError(kSource, field, "size differs from values[0] (" + SizeText(values[0]) + ")",
-                      SizeText(values[i]));
-    }
-    CheckEntries(values[i], field);
-  }
+  CheckMatrixList(values, "values");
   ParameterMatrix m;
   m.form_ = Form::kGridded;
   m.rows_ = values[0].rows();

@@ -100,6 +100,9 @@ class ParameterMatrix {
 
  private:
   static void CheckEntries(const Eigen::MatrixXd& m, const std::string& field);
+  /// Checks that every matrix of `list` (named `name` in messages) has the
+  /// size of the first and finite entries.
+  static void CheckMatrixList(const std::vector<Eigen::MatrixXd>& list, const std::string& name);
 
   Form form_ = Form::kConstant;
   Eigen::Index rows_ = 0;
