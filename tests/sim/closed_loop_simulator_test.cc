@@ -1,5 +1,6 @@
 // Tests of ClosedLoopSimulator: the sample order of the loop, zero-order hold,
 // recorded signals, saturation time, failure statuses and input checks.
+#include "tests/support/signal_names.h"
 #include "lpv/sim/closed_loop_simulator.h"
 
 #include <gtest/gtest.h>
@@ -16,11 +17,7 @@
 namespace lpv {
 namespace {
 
-SignalList Names(std::initializer_list<const char*> names) {
-  std::vector<Signal> signals;
-  for (const char* name : names) signals.push_back({name, ""});
-  return SignalList(signals, "test signals");
-}
+using testing_support::Names;
 
 // x' = u + p: RK4 with u, p held is exact: x(t + h) = x + h (u + p).
 class DriftPlant final : public ContinuousPlant {

@@ -1,5 +1,6 @@
 // Tests of Rk4Integrator: the step is the classical RK4 formula, it converges
 // with order 4, and failures are statuses.
+#include "tests/support/signal_names.h"
 #include "lpv/sim/rk4_integrator.h"
 
 #include <gtest/gtest.h>
@@ -14,11 +15,7 @@
 namespace lpv {
 namespace {
 
-SignalList Names(std::initializer_list<const char*> names) {
-  std::vector<Signal> signals;
-  for (const char* name : names) signals.push_back({name, ""});
-  return SignalList(signals, "test signals");
-}
+using testing_support::Names;
 
 // x1' = x2 u0 + sin(t) + p0, x2' = -x1^3 - 0.5 x2 + u1: time-varying,
 // nonlinear, with inputs and a parameter so that every argument matters.
