@@ -19,3 +19,23 @@ foreach(src ${LPV_BENCH_SOURCES})
     set_tests_properties(${name}_smoke PROPERTIES TIMEOUT 300 LABELS bench)
   endif()
 endforeach()
+
+# The LMI solver comparison (issue 3): a tool that builds, solves (Ipopt and
+# the CSDP library) and exports one case, and a script that also runs the
+# csdp and sdpa binaries and prints the table. `cmake --build . --target
+# lmi_compare` runs the full table (long); CTest runs the n = 2, N = 2 smoke
+# case.
+add_executable(lmi_compare_tool ${CMAKE_CURRENT_SOURCE_DIR}/lmi/lmi_compare_tool.cc
+               ${PROJECT_SOURCE_DIR}/tests/support/lmi_test_problems.cc)
+target_link_libraries(lmi_compare_tool PRIVATE lpv lpv_warnings)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_custom_target(lmi_compare
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lmi/lmi_compare.py
+          --tool $<TARGET_FILE:lmi_compare_tool> --out ${CMAKE_CURRENT_BINARY_DIR}/lmi_compare.md
+  DEPENDS lmi_compare_tool USES_TERMINAL)
+if(LPV_BUILD_TESTS)
+  add_test(NAME lmi_compare_smoke
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lmi/lmi_compare.py
+                   --tool $<TARGET_FILE:lmi_compare_tool> --smoke)
+  set_tests_properties(lmi_compare_smoke PROPERTIES TIMEOUT 300 LABELS bench)
+endif()

@@ -23,6 +23,12 @@ int RunSimulate(const Args& args);
 /// `lpv validate FILE [--json]`: loads an lpv-problem/1 file with every check
 /// of FORMATS.md and prints a summary of what it holds.
 int RunValidate(const Args& args);
+/// `lpv export-sdpa FILE OUT [--decay A] [--condition-bound K] [--json]`:
+/// writes the quadratic-stability LMI of the file's A (constant P at the
+/// points of lpv::ConstantLyapunovPoints; lpv::BuildQuadraticStabilityLmi
+/// with decay rate A >= 0 in 1/s, default 0, and condition bound K > 1,
+/// default 1e4) to OUT in SDPA sparse format and prints one summary line.
+int RunExportSdpa(const Args& args);
 
 }  // namespace lpv::cli
 

@@ -18,6 +18,9 @@ void PrintUsage(std::ostream& out) {
          "      the lesson's scheduled second-order axis (sampled-data loop)\n"
          "  validate FILE [--json]\n"
          "      load an lpv-problem/1 file with every check of FORMATS.md\n"
+         "  export-sdpa FILE OUT [--decay 0] [--condition-bound 1e4] [--json]\n"
+         "      write the quadratic-stability LMI of the file's A (constant P at the\n"
+         "      vertices, box corners or grid points) to OUT in SDPA sparse format\n"
          "  --version, --help\n";
 }
 
@@ -41,6 +44,7 @@ int main(int argc, char** argv) {
     }
     if (command == "simulate") return lpv::cli::RunSimulate(args);
     if (command == "validate") return lpv::cli::RunValidate(args);
+    if (command == "export-sdpa") return lpv::cli::RunExportSdpa(args);
     std::cerr << "lpv: unknown command '" << command << "'\n";
     PrintUsage(std::cerr);
     return 2;

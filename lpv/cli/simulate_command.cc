@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "lpv/cli/commands.h"
+#include "lpv/cli/number_parsing.h"
 #include "lpv/core/error.h"
 #include "lpv/sim/closed_loop_simulator.h"
 #include "lpv/sim/csv_writer.h"
@@ -59,14 +60,9 @@ struct SimulateArgs {
 
 // Parses a whole string as a finite double; throws InputError naming `option`.
 double ParseNumber(const std::string& option, const std::string& text) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(begin, &end);
-  if (text.empty() || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(value)) {
-    ThrowInputError(kSource, option, "not a finite number", "'" + text + "'");
-  }
-  return value;
+  const std::optional<double> value = ParseFiniteNumber(text);
+  if (!value) ThrowInputError(kSource, option, "not a finite number", "'" + text + "'");
+  return *value;
 }
 
 std::vector<double> ParseNodes(const std::string& text) {

@@ -184,7 +184,8 @@ void LmiProblem::CheckExpression(const std::string& what, const LmiExpression& F
   }
 }
 
-void LmiProblem::AddLmi(const std::string& name, const LmiExpression& F, double margin) {
+void LmiProblem::AddLmi(const std::string& name, const LmiExpression& F, double margin,
+                        LmiRole role) {
   const std::string what = "LMI '" + name + "'";
   if (F.rows() != F.cols()) {
     ThrowInputError(kSource, what, "matrix is not square", SizeText(F.rows(), F.cols()));
@@ -205,7 +206,7 @@ void LmiProblem::AddLmi(const std::string& name, const LmiExpression& F, double 
                           " is not symmetric (to 1e-12 relative)");
     }
   }
-  lmis_.push_back(LmiConstraint{name, F, margin});
+  lmis_.push_back(LmiConstraint{name, F, margin, role});
 }
 
 void LmiProblem::AddEquality(const std::string& name, const LmiExpression& F) {

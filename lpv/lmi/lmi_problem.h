@@ -39,11 +39,23 @@ struct DecisionVariable {
   int num_scalars = 0;  ///< n(n+1)/2 (symmetric) or rows*cols (full)
 };
 
+/// How a solver may treat an LMI.
+enum class LmiRole {
+  /// Always part of every subproblem a solver forms.
+  kRequired,
+  /// One of many conditions of the same kind at sample points (grid points,
+  /// vertices, rate vertices): a solver may handle these lazily (constraint
+  /// generation: solve on an active subset, check the others by eigenvalues,
+  /// add the violated ones), provided the answer is the one of the whole set.
+  kSampled,
+};
+
 /// F(x) >= margin * I, F square and symmetric.
 struct LmiConstraint {
   std::string name;
   LmiExpression F;
   double margin = 0.0;  ///< >= 0
+  LmiRole role = LmiRole::kRequired;
 };
 
 /// F(x) = 0 entrywise (only the upper triangle counts when F is symmetric).
@@ -94,7 +106,8 @@ class LmiProblem {
   /// Adds F(x) >= margin I. Throws InputError (naming the constraint) when F
   /// is not square, not symmetric (to 1e-12 relative in every coefficient),
   /// has a NaN/inf entry, belongs to another problem, or margin < 0 / NaN.
-  void AddLmi(const std::string& name, const LmiExpression& F, double margin = 0.0);
+  void AddLmi(const std::string& name, const LmiExpression& F, double margin = 0.0,
+              LmiRole role = LmiRole::kRequired);
   /// Adds F(x) = 0. Same checks except symmetry and square shape.
   void AddEquality(const std::string& name, const LmiExpression& F);
 

@@ -1,5 +1,9 @@
 #include "lpv/lmi/lmi_solver.h"
 
+#include <string>
+
+#include "lpv/core/error.h"
+
 namespace lpv {
 
 const char* SolverStatusName(SolverStatus status) {
@@ -24,6 +28,20 @@ const char* SolverStatusName(SolverStatus status) {
       return "not_available";
   }
   return "unknown";
+}
+
+void CheckSolveOptions(const LmiSolveOptions& options, const std::string& source) {
+  if (options.max_iterations <= 0) {
+    ThrowInputError(source, "max_iterations", "must be positive",
+                    std::to_string(options.max_iterations));
+  }
+  if (!(options.time_limit_seconds > 0.0)) {
+    ThrowInputError(source, "time_limit_seconds", "must be positive",
+                    FormatNumber(options.time_limit_seconds));
+  }
+  if (!(options.tolerance > 0.0 && options.tolerance < 1.0)) {
+    ThrowInputError(source, "tolerance", "must be in (0, 1)", FormatNumber(options.tolerance));
+  }
 }
 
 }  // namespace lpv

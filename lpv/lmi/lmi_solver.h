@@ -36,6 +36,11 @@ enum class SolverStatus {
 /// Short lower_snake name of a status ("solved", "primal_infeasible", ...).
 const char* SolverStatusName(SolverStatus status);
 
+struct LmiSolveOptions;
+/// Throws InputError (source `source`) unless max_iterations > 0,
+/// time_limit_seconds > 0 (+inf allowed) and tolerance is in (0, 1).
+void CheckSolveOptions(const LmiSolveOptions& options, const std::string& source);
+
 struct LmiSolveOptions {
   int max_iterations = 500;
   double time_limit_seconds = std::numeric_limits<double>::infinity();
@@ -56,7 +61,12 @@ struct LmiSolution {
   Eigen::VectorXd equality_duals;
   double primal_objective = std::numeric_limits<double>::quiet_NaN();
   double dual_objective = std::numeric_limits<double>::quiet_NaN();
-  int iterations = 0;
+  /// Indices (into problem.lmis()) of the LMIs the solver handled
+  /// explicitly when it used constraint generation; empty when it handled
+  /// all of them. A warm start passes them on as the first active set.
+  std::vector<int> active_lmis;
+  int iterations = 0;         ///< solver iterations (summed over subproblems)
+  int subproblems = 0;        ///< solver calls (phases, constraint-generation rounds)
   double seconds = 0.0;       ///< wall time of the solve
   std::string solver;         ///< backend name
   std::string raw_status;     ///< the backend's own status text/code

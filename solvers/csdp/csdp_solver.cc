@@ -62,6 +62,7 @@ extern "C" {
 }
 
 #include "lpv/core/error.h"
+#include "lpv/lmi/reduced_problem.h"
 
 namespace lpv {
 namespace {
@@ -236,14 +237,6 @@ double BlockEntry(const blockrec& block, int i, int j) {
   return block.data.mat[ijtok(i + 1, j + 1, block.blocksize)];
 }
 
-/// The affine data of one LMI block after the change of variables
-/// x = x0 + T z: G0 + sum_j z_j G_j.
-struct ReducedBlock {
-  Eigen::MatrixXd constant;                        // G0 - margin I
-  std::vector<int> vars;                           // j with G_j != 0
-  std::vector<Eigen::SparseMatrix<double>> terms;  // G_j
-};
-
 /// CSDP return codes (CSDP user's guide, "easy_sdp" return values).
 const char* CsdpCodeText(int code) {
   switch (code) {
@@ -312,23 +305,8 @@ class CsdpSolver final : public LmiSolver {
   LmiSolution Solve(const LmiProblem& problem, const LmiSolveOptions& options) override;
 };
 
-void CheckOptions(const LmiSolveOptions& options) {
-  const std::string source = "csdp solver options";
-  if (options.max_iterations <= 0) {
-    ThrowInputError(source, "max_iterations", "must be positive",
-                    std::to_string(options.max_iterations));
-  }
-  if (!(options.time_limit_seconds > 0.0)) {
-    ThrowInputError(source, "time_limit_seconds", "must be positive",
-                    FormatNumber(options.time_limit_seconds));
-  }
-  if (!(options.tolerance > 0.0 && options.tolerance < 1.0)) {
-    ThrowInputError(source, "tolerance", "must be in (0, 1)", FormatNumber(options.tolerance));
-  }
-}
-
 LmiSolution CsdpSolver::Solve(const LmiProblem& problem, const LmiSolveOptions& options) {
-  CheckOptions(options);
+  CheckSolveOptions(options, "csdp solver options");
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&start] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -344,96 +322,22 @@ LmiSolution CsdpSolver::Solve(const LmiProblem& problem, const LmiSolveOptions& 
     return sol;
   }
 
-  // Equalities E x + e = 0 (the rows of EqualityRows()), eliminated by
-  // x = x0 + T z (T empty: the identity, no equalities).
-  const LinearEqualities eq_rows = problem.EqualityRows();
-  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(nx);
-  Eigen::MatrixXd T;  // nx x m; empty means identity
-  int m = nx;
-  Eigen::MatrixXd E;
-  Eigen::MatrixXd eq_range;      // U_r of the SVD of E
-  Eigen::MatrixXd eq_corange;    // V_r
-  Eigen::VectorXd eq_inv_sigma;  // 1 / sigma_r
-  if (eq_rows.b.size() > 0) {
-    E = Eigen::MatrixXd(eq_rows.A);
-    const Eigen::VectorXd& e = eq_rows.b;
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(E, Eigen::ComputeThinU | Eigen::ComputeFullV);
-    const Eigen::VectorXd& s = svd.singularValues();
-    // Rank threshold: singular values below max(rows, cols) * eps * s_max
-    // are roundoff (LAPACK's default for rank decisions).
-    const double threshold = s.size() > 0 ? static_cast<double>(std::max(E.rows(), E.cols())) *
-                                                std::numeric_limits<double>::epsilon() * s(0)
-                                          : 0.0;
-    int rank = 0;
-    while (rank < s.size() && s(rank) > threshold) ++rank;
-    const Eigen::MatrixXd& V = svd.matrixV();
-    const Eigen::MatrixXd& U = svd.matrixU();
-    x0 = -V.leftCols(rank) *
-         (s.head(rank).cwiseInverse().asDiagonal() * (U.leftCols(rank).transpose() * e));
-    const double residual = (E * x0 + e).norm();
-    // Consistency: the residual of the least-norm solution is roundoff
-    // (relative 1e-9) unless the equalities contradict each other.
-    const double scale = std::max({1.0, e.norm(), (s.size() > 0 ? s(0) : 0.0) * x0.norm()});
-    if (residual > 1e-9 * scale) {
-      sol.status = SolverStatus::kPrimalInfeasible;
-      sol.x = x0;
-      sol.raw_status = "equality constraints inconsistent (least-squares residual " +
-                       FormatNumber(residual) + "); CSDP not called";
-      sol.seconds = elapsed();
-      return sol;
-    }
-    m = nx - rank;
-    T = V.rightCols(m);
-    eq_range = U.leftCols(rank);
-    eq_corange = V.leftCols(rank);
-    eq_inv_sigma = s.head(rank).cwiseInverse();
+  // Equalities eliminated (x = x0 + T z, lpv/lmi/reduced_problem.h); the
+  // blocks are F_b(x0 + T z) - margin I = G0 + sum_j z_j G_j.
+  const ReducedProblem reduced = ReduceProblem(problem);
+  if (!reduced.equalities_consistent) {
+    sol.status = SolverStatus::kPrimalInfeasible;
+    sol.x = reduced.x0;
+    sol.raw_status = "equality constraints inconsistent (least-squares residual " +
+                     FormatNumber(reduced.equality_residual) + "); CSDP not called";
+    sol.seconds = elapsed();
+    return sol;
   }
-
-  // Reduced blocks: F_b(x0 + T z) - margin I = G0 + sum_j z_j G_j.
-  std::vector<ReducedBlock> blocks;
-  blocks.reserve(problem.lmis().size());
-  std::vector<bool> used(static_cast<std::size_t>(m), false);
-  for (const LmiConstraint& lmi : problem.lmis()) {
-    const AffineCoefficients co = problem.Coefficients(lmi.F);
-    const Eigen::Index size = co.constant.rows();
-    ReducedBlock rb;
-    rb.constant = co.constant - lmi.margin * Eigen::MatrixXd::Identity(size, size);
-    if (T.size() == 0) {
-      rb.vars = co.scalars;
-      for (const auto& t : co.terms) {
-        Eigen::SparseMatrix<double> g = t;
-        g.prune(0.0);
-        rb.terms.push_back(std::move(g));
-      }
-    } else {
-      for (std::size_t s = 0; s < co.scalars.size(); ++s) {
-        rb.constant += x0(co.scalars[s]) * Eigen::MatrixXd(co.terms[s]);
-      }
-      for (int j = 0; j < m; ++j) {
-        Eigen::MatrixXd g = Eigen::MatrixXd::Zero(size, size);
-        for (std::size_t s = 0; s < co.scalars.size(); ++s) {
-          const double w = T(co.scalars[s], j);
-          if (w != 0.0) g += w * Eigen::MatrixXd(co.terms[s]);
-        }
-        const double gmax = g.size() > 0 ? g.cwiseAbs().maxCoeff() : 0.0;
-        if (gmax == 0.0) continue;
-        // Entries below 1e-14 of the largest are roundoff of the change of
-        // variables (T is orthonormal, so exact zeros come out ~1e-17).
-        g = g.unaryExpr([gmax](double v) { return std::abs(v) < 1e-14 * gmax ? 0.0 : v; });
-        rb.vars.push_back(j);
-        rb.terms.push_back(g.sparseView());
-      }
-    }
-    for (std::size_t t = 0; t < rb.vars.size(); ++t) {
-      if (rb.terms[t].nonZeros() > 0) used[static_cast<std::size_t>(rb.vars[t])] = true;
-    }
-    blocks.push_back(std::move(rb));
-  }
-
-  // Reduced objective c'(x0 + T z) = c'x0 + (T'c)'z.
-  const Eigen::VectorXd& c = problem.objective();
-  const Eigen::VectorXd c_red = T.size() == 0 ? c : Eigen::VectorXd(T.transpose() * c);
-  const double offset = problem.objective_constant() + c.dot(x0);
+  const int m = reduced.num_reduced;
+  const std::vector<ReducedBlock>& blocks = reduced.blocks;
+  const std::vector<bool>& used = reduced.used;
+  const Eigen::VectorXd& c_red = reduced.cost;
+  const double offset = reduced.cost_offset;
 
   // Scalars that appear in no LMI are left at 0 (CSDP cannot take a zero
   // constraint matrix); with a nonzero cost the objective is unbounded below
@@ -453,9 +357,7 @@ LmiSolution CsdpSolver::Solve(const LmiProblem& problem, const LmiSolveOptions& 
   const int k = static_cast<int>(reduced_of.size());
 
   Eigen::VectorXd z = Eigen::VectorXd::Zero(m);
-  const auto set_x = [&] {
-    sol.x = T.size() == 0 ? Eigen::VectorXd(x0 + z) : Eigen::VectorXd(x0 + T * z);
-  };
+  const auto set_x = [&] { sol.x = reduced.Expand(z); };
 
   if (k == 0) {
     // Nothing for CSDP to decide: x = x0; check the LMIs by eigenvalues.
@@ -553,21 +455,9 @@ LmiSolution CsdpSolver::Solve(const LmiProblem& problem, const LmiSolveOptions& 
     }
     sol.lmi_duals.push_back(std::move(Xb));
   }
-  // Equality multipliers: with the Lagrangian
-  //   c'x - sum_b tr(X_b (F_b(x) - m_b I)) + lambda'(E x + e),
-  // stationarity in x reads E'lambda = g, g_k = sum_b tr(X_b F_kb) - c_k;
-  // g lies in the range of E' at a KKT point (its null-space part is the
-  // reduced stationarity CSDP solved), so lambda = pinv(E') g.
-  if (E.size() > 0) {
-    Eigen::VectorXd g = -c;
-    for (std::size_t b = 0; b < problem.lmis().size(); ++b) {
-      const AffineCoefficients co = problem.Coefficients(problem.lmis()[b].F);
-      for (std::size_t s = 0; s < co.scalars.size(); ++s) {
-        g(co.scalars[s]) += co.terms[s].cwiseProduct(sol.lmi_duals[b].sparseView()).sum();
-      }
-    }
-    sol.equality_duals = eq_range * (eq_inv_sigma.asDiagonal() * (eq_corange.transpose() * g));
-  }
+  // Equality multipliers of the Lagrangian
+  //   c'x - sum_b tr(X_b (F_b(x) - m_b I)) + lambda'(E x + e).
+  sol.equality_duals = reduced.EqualityDuals(problem, sol.lmi_duals);
   // (D) is our minimisation: its value a'y (+ offset) is our primal
   // objective; (P)'s tr(C X) (+ offset) is the value of our dual.
   sol.primal_objective = dobj + offset;

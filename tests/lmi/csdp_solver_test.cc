@@ -33,43 +33,15 @@
 #include "lpv/lmi/lmi_solver.h"
 #include "lpv/lmi/sdpa_export.h"
 #include "tests/support/input_error_of.h"
+#include "tests/support/lmi_test_problems.h"
 
 namespace lpv {
 namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-/// Smallest eigenvalue of F(x) - margin I over all LMIs of `problem`,
-/// computed independently of the solver from Evaluate().
-double MinLmiEigenvalue(const LmiProblem& problem, const VectorXd& x) {
-  double worst = std::numeric_limits<double>::infinity();
-  for (const LmiConstraint& lmi : problem.lmis()) {
-    const MatrixXd F = problem.Evaluate(lmi.F, x);
-    const MatrixXd S = F - lmi.margin * MatrixXd::Identity(F.rows(), F.cols());
-    Eigen::SelfAdjointEigenSolver<MatrixXd> eig(S, Eigen::EigenvaluesOnly);
-    worst = std::min(worst, eig.eigenvalues().minCoeff());
-  }
-  return worst;
-}
-
-/// The solution of A'P + PA = -Q from the Kronecker form
-/// (I (x) A' + A' (x) I) vec(P) = -vec(Q) (column-major vec), solved by LU.
-MatrixXd LyapunovSolution(const MatrixXd& A, const MatrixXd& Q) {
-  const Eigen::Index n = A.rows();
-  MatrixXd K = MatrixXd::Zero(n * n, n * n);
-  const MatrixXd I = MatrixXd::Identity(n, n);
-  // vec(A'P) = (I (x) A') vec(P); vec(PA) = (A' (x) I) vec(P).
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = 0; j < n; ++j) {
-      K.block(i * n, j * n, n, n) += I(i, j) * A.transpose();
-      K.block(i * n, j * n, n, n) += A(j, i) * I;
-    }
-  }
-  const VectorXd q = Eigen::Map<const VectorXd>(Q.data(), n * n);
-  const VectorXd p = K.fullPivLu().solve(-q);
-  return Eigen::Map<const MatrixXd>(p.data(), n, n);
-}
+using testing::LyapunovSolution;
+using testing::MinLmiEigenvalue;
 
 /// Checks that the solver's lmi_duals are a theorem-of-alternatives
 /// certificate of infeasibility: X_b >= 0, sum_b tr(F_kb X_b) = 0 for every

@@ -23,6 +23,7 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/number_after.h"
 #include "tests/support/input_error_of.h"
 
 namespace lpv {
@@ -122,16 +123,7 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
-// The number after `key` in `text` (first occurrence), if any.
-std::optional<double> NumberAfter(const std::string& text, const std::string& key) {
-  const std::size_t at = text.find(key);
-  if (at == std::string::npos) return std::nullopt;
-  const char* start = text.c_str() + at + key.size();
-  char* end = nullptr;
-  const double value = std::strtod(start, &end);
-  if (end == start) return std::nullopt;
-  return value;
-}
+using testing::NumberAfter;
 
 bool Executable(const char* path) { return ::access(path, X_OK) == 0; }
 

@@ -1,0 +1,147 @@
+#!/usr/bin/env python3
+"""LMI solver comparison: the Ipopt backend against CSDP 6.2 and SDPA 7.3.
+
+For every case (problem kind x n states x N grid points or vertices) the
+lmi_compare_tool builds the problem, solves it in-process with the Ipopt
+backend and with the CSDP library backend (libsdp), and exports it to SDPA
+sparse format; this script then runs the Debian `csdp` and `sdpa` binaries on
+the exported file (wall time of the process, as a user would run them) and
+prints one table: times, the ratio Ipopt / CSDP (binary and in-process),
+optimum agreement (relative difference of t* to the csdp binary), verdicts.
+
+usage: lmi_compare.py --tool PATH [--sizes 2,4,8,12,16] [--points 2,10,100,1000]
+                      [--kinds common,rate] [--timeout S] [--out FILE.md] [--smoke]
+"""
+import argparse
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def run_binary(cmd, timeout):
+    start = time.monotonic()
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None, time.monotonic() - start
+    return p, time.monotonic() - start
+
+
+def number_after(text, key):
+    m = re.search(re.escape(key) + r"\s*([-+0-9.eE]+)", text)
+    return float(m.group(1)) if m else None
+
+
+def csdp_case(path, timeout):
+    p, secs = run_binary(["csdp", path, path + ".sol"], timeout)
+    if p is None:
+        return {"status": "timeout", "seconds": secs}
+    # Our objective (min c'x) is CSDP's dual objective a'y.
+    obj = number_after(p.stdout, "Dual objective value:")
+    ok = "Success: SDP solved" in p.stdout
+    return {"status": "solved" if ok else "failed(%d)" % p.returncode, "objective": obj,
+            "seconds": secs}
+
+
+def sdpa_case(path, timeout):
+    out = path + ".sdpa.out"
+    p, secs = run_binary(["sdpa", "-ds", path, "-o", out], timeout)
+    if p is None:
+        return {"status": "timeout", "seconds": secs}
+    try:
+        text = open(out).read()
+    except OSError:
+        return {"status": "failed", "seconds": secs}
+    phase = re.search(r"phase.value\s*=\s*(\w+)", text)
+    return {"status": phase.group(1) if phase else "failed",
+            "objective": number_after(text, "objValPrimal ="), "seconds": secs}
+
+
+def verdict_of(obj):
+    if obj is None:
+        return "unknown"
+    t = -obj
+    return "stable" if t > 1e-6 else ("not-certified" if t < -1e-6 else "boundary")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--tool", required=True)
+    ap.add_argument("--sizes", default="2,4,8,12,16")
+    ap.add_argument("--points", default="2,10,100,1000")
+    ap.add_argument("--kinds", default="common,rate")
+    ap.add_argument("--timeout", type=float, default=1800.0)
+    ap.add_argument("--out", default="")
+    ap.add_argument("--smoke", action="store_true", help="n=2, N=2 only (CI smoke run)")
+    a = ap.parse_args()
+    sizes = [2] if a.smoke else [int(s) for s in a.sizes.split(",")]
+    points = [2] if a.smoke else [int(s) for s in a.points.split(",")]
+    kinds = a.kinds.split(",")
+    tmp = tempfile.mkdtemp(prefix="lpv_lmi_bench_")
+    rows = []
+    header = ("| problem | n | N | LMIs | Ipopt s | CSDP bin s | SDPA bin s | CSDP lib s | "
+              "Ipopt/CSDP bin | Ipopt/CSDP lib | active | rel. diff t* (Ipopt, SDPA vs CSDP) | "
+              "verdicts Ipopt / CSDP / SDPA |")
+    lines = [header, "|" + "---|" * 13]
+    print(header, flush=True)
+    for kind in kinds:
+        for n in sizes:
+            for N in points:
+                path = os.path.join(tmp, "%s_n%d_N%d.dat-s" % (kind, n, N))
+                p = subprocess.run([a.tool, "--kind", kind, "--n", str(n), "--points", str(N),
+                                    "--seed", str(1000 * n + N), "--export", path],
+                                   capture_output=True, text=True, timeout=a.timeout)
+                if p.returncode != 0:
+                    print("tool failed:", p.stderr, file=sys.stderr)
+                    return 1
+                r = json.loads(p.stdout)
+                r["csdp_bin"] = csdp_case(path, a.timeout)
+                r["sdpa_bin"] = sdpa_case(path, a.timeout)
+                rows.append(r)
+                ip, cb, sb, cl = r["ipopt"], r["csdp_bin"], r["sdpa_bin"], r["csdp_lib"]
+                ref = cb.get("objective")
+
+                def rel(x):
+                    if x is None or ref is None:
+                        return "n/a"
+                    return "%.1e" % (abs(x - ref) / max(1.0, abs(ref)))
+
+                line = "| %s | %d | %d | %d | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f | %d | %s, %s | %s / %s / %s |" % (
+                    kind, n, N, r["lmis"], ip["seconds"], cb["seconds"], sb["seconds"],
+                    cl["seconds"], ip["seconds"] / cb["seconds"], ip["seconds"] / cl["seconds"],
+                    ip["active"], rel(ip.get("objective")), rel(sb.get("objective")),
+                    ip["verdict"], verdict_of(cb.get("objective")),
+                    verdict_of(sb.get("objective")))
+                lines.append(line)
+                print(line, flush=True)
+    ratios_bin = [r["ipopt"]["seconds"] / r["csdp_bin"]["seconds"] for r in rows]
+    ratios_lib = [r["ipopt"]["seconds"] / r["csdp_lib"]["seconds"] for r in rows]
+    summary = ("\nmedian Ipopt/CSDP-binary %.2f (max %.2f); median Ipopt/CSDP-library %.2f "
+               "(max %.2f); %d cases" % (statistics.median(ratios_bin), max(ratios_bin),
+                                          statistics.median(ratios_lib), max(ratios_lib),
+                                          len(rows)))
+    print(summary)
+    lines.append(summary)
+    agree = all(
+        r["ipopt"]["status"] == "solved" and r["csdp_bin"].get("objective") is not None and
+        abs(r["ipopt"]["objective"] - r["csdp_bin"]["objective"]) <=
+        1e-6 * max(1.0, abs(r["csdp_bin"]["objective"])) for r in rows)
+    verdicts = all(r["ipopt"]["verdict"].split("(")[0] == verdict_of(r["csdp_bin"].get("objective"))
+                   for r in rows)
+    tail = "optima agree to 1e-6: %s; same verdicts: %s" % (agree, verdicts)
+    print(tail)
+    lines.append(tail)
+    if a.out:
+        with open(a.out, "w") as f:
+            f.write("\n".join(lines) + "\n")
+    # The smoke run fails on disagreement; the full run reports it.
+    return 0 if (not a.smoke or (agree and verdicts)) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,136 @@
+// One case of the LMI solver comparison (bench/lmi/lmi_compare.py): builds a
+// common-Lyapunov or rate-bounded parameter-dependent margin problem, solves
+// it in this process with the Ipopt backend and with the CSDP library
+// backend, verifies each answer independently, exports the problem to SDPA
+// sparse format for the csdp and sdpa binaries, and prints one JSON object.
+//
+// usage: lmi_compare_tool --kind common|rate --n N --points N --seed S
+//                         --export FILE.dat-s [--skip-ipopt] [--skip-csdp]
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+
+#include "lpv/lmi/csdp_solver.h"
+#include "lpv/lmi/ipopt_solver.h"
+#include "lpv/lmi/sdpa_export.h"
+#include "lpv/lmi/verdict.h"
+#include "tests/support/lmi_test_problems.h"
+
+namespace {
+
+using Eigen::MatrixXd;
+using lpv::LmiProblem;
+using lpv::LmiSolution;
+using lpv::VariableId;
+
+/// Verdict on the stability question of a margin problem (is t* > 0?):
+/// "stable(verified)" when t* > 1e-6 and the returned matrices with t set
+/// to t*/2 pass the independent eigenvalue check (lpv/lmi/verdict.h);
+/// "not-certified" when t* < -1e-6 (no Lyapunov function of the class with
+/// this normalisation); "boundary" in between; "unknown" when the solve did
+/// not end in kSolved.
+std::string Verdict(const LmiProblem& problem, const LmiSolution& sol, int t_offset) {
+  if (sol.status != lpv::SolverStatus::kSolved) return "unknown";
+  const double t = -sol.primal_objective;
+  if (t > 1e-6) {
+    Eigen::VectorXd x = sol.x;
+    x(t_offset) = 0.5 * t;
+    return lpv::CheckFeasible(problem, x).passed ? "stable(verified)" : "stable(unverified)";
+  }
+  if (t < -1e-6) return "not-certified";
+  return "boundary";
+}
+
+nlohmann::json Run(lpv::LmiSolver& solver, const LmiProblem& problem, int t_offset) {
+  const LmiSolution sol = solver.Solve(problem, {});
+  nlohmann::json j;
+  j["status"] = lpv::SolverStatusName(sol.status);
+  j["objective"] = sol.primal_objective;
+  j["seconds"] = sol.seconds;
+  j["iterations"] = sol.iterations;
+  j["calls"] = sol.subproblems;
+  j["active"] = sol.active_lmis.empty() ? static_cast<int>(problem.lmis().size())
+                                        : static_cast<int>(sol.active_lmis.size());
+  j["verdict"] = Verdict(problem, sol, t_offset);
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string kind = "common";
+  int n = 2;
+  int points = 2;
+  unsigned seed = 1;
+  std::string export_path;
+  bool skip_ipopt = false;
+  bool skip_csdp = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "missing value after " << a << "\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--kind") kind = next();
+    else if (a == "--n") n = std::stoi(next());
+    else if (a == "--points") points = std::stoi(next());
+    else if (a == "--seed") seed = static_cast<unsigned>(std::stoul(next()));
+    else if (a == "--export") export_path = next();
+    else if (a == "--skip-ipopt") skip_ipopt = true;
+    else if (a == "--skip-csdp") skip_csdp = true;
+    else {
+      std::cerr << "unknown argument " << a << "\n";
+      return 2;
+    }
+  }
+  if ((kind != "common" && kind != "rate") || n < 1 || points < 1) {
+    std::cerr << "bad --kind/--n/--points\n";
+    return 2;
+  }
+  // Problems near the stability boundary, so that some are certified and
+  // some not: a random A0 with spectral abscissa -0.5 and perturbations of
+  // size 0.3 (common), or A(rho) = A0 + rho A1 with |A1| ~ 0.3 and rate 1.
+  std::unique_ptr<lpv::testing::MarginProblem> common;
+  std::unique_ptr<lpv::testing::RateBoundedProblem> rate;
+  const LmiProblem* problem = nullptr;
+  int t_offset = 0;
+  const double kappa = 100.0;
+  if (kind == "common") {
+    common = lpv::testing::MakeMarginProblem(
+        lpv::testing::RandomPolytope(n, points, 0.5, 0.3, seed), kappa, lpv::LmiRole::kSampled);
+    problem = &common->problem;
+    t_offset = problem->variable(common->t).offset;
+  } else {
+    const auto two = lpv::testing::RandomPolytope(n, 2, 0.5, 0.3, seed);
+    rate = lpv::testing::MakeRateBoundedProblem(0.5 * (two[0] + two[1]), 0.5 * (two[1] - two[0]),
+                                                points, 1.0, kappa, lpv::LmiRole::kSampled);
+    problem = &rate->problem;
+    t_offset = problem->variable(rate->t).offset;
+  }
+  nlohmann::json out;
+  out["kind"] = kind;
+  out["n"] = n;
+  out["points"] = points;
+  out["seed"] = seed;
+  out["lmis"] = problem->lmis().size();
+  out["scalars"] = problem->num_scalars();
+  if (!export_path.empty()) lpv::SaveSdpaSparse(*problem, export_path);
+  if (!skip_ipopt) {
+    auto ipopt = lpv::MakeIpoptSolver();
+    out["ipopt"] = Run(*ipopt, *problem, t_offset);
+  }
+  if (!skip_csdp) {
+    auto csdp = lpv::MakeCsdpSolver();
+    out["csdp_lib"] = Run(*csdp, *problem, t_offset);
+  }
+  std::cout << out.dump() << std::endl;
+  return 0;
+}

@@ -1,0 +1,17 @@
+// Number arguments of the `lpv` subcommands.
+#ifndef LPV_CLI_NUMBER_PARSING_H_
+#define LPV_CLI_NUMBER_PARSING_H_
+
+#include <optional>
+#include <string>
+
+namespace lpv::cli {
+
+/// The whole of `text` as a finite double (strtod syntax); nullopt for an
+/// empty string, trailing characters, overflow, NaN or infinity. Each command
+/// turns nullopt into its own error message.
+std::optional<double> ParseFiniteNumber(const std::string& text);
+
+}  // namespace lpv::cli
+
+#endif  // LPV_CLI_NUMBER_PARSING_H_

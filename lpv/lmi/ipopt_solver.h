@@ -1,0 +1,64 @@
+// The Ipopt backend (solvers/ipopt): the library's own LMI solver, posing
+// LMIs as smooth nonlinear programs for Ipopt 3.11 (Debian
+// coinor-libipopt-dev, MUMPS linear solver).
+//
+// Formulations (solvers/ipopt/NOTES.md has what was measured and why the
+// default):
+//  - kBarrier (default): a sequence of smooth convex problems
+//    min c'z - mu sum_b log det G_b(z), mu decreasing by a factor 50, each
+//    solved by Ipopt (exact gradient and Hessian) from the previous
+//    solution; the multipliers Z_b = mu G_b^{-1} are the dual estimate.
+//  - kPivots: an LMI G(z) >= 0 of size m becomes the m scalar constraints
+//    d_j(G(z)) >= 0 on the pivots of G = L D L' (Gaussian elimination without
+//    pivoting). On positive definite matrices the pivots are smooth and
+//    concave (Vanderbei & Benson, "On formulating semidefinite programming
+//    problems as smooth convex nonlinear optimization problems", 1999); the
+//    iterates are kept positive definite (an evaluation outside is refused,
+//    and Ipopt shortens its step). Exact first and second derivatives. One
+//    Ipopt solve per phase, but on all but small problems Ipopt's steps leave
+//    the cone and are cut back to ~1/256 (NOTES.md): kept for measurement.
+// Both start with a phase 1, max t s.t. G_b(z) >= t I with a box on z, that
+// is always feasible as an NLP: its optimum t* < 0 comes with multipliers that
+// form an infeasibility certificate; t* > 0 gives a strictly feasible start.
+//
+// Sampled LMIs (LmiRole::kSampled) are handled by constraint generation when
+// there are more of them than `constraint_generation_threshold`.
+//
+// Thread safety: Ipopt 3.11's MUMPS keeps global state; every solve takes a
+// process-wide lock, so concurrent Solve calls from several threads are safe
+// and run one after the other.
+#ifndef LPV_LMI_IPOPT_SOLVER_H_
+#define LPV_LMI_IPOPT_SOLVER_H_
+
+#include <memory>
+
+#include "lpv/lmi/lmi_solver.h"
+
+namespace lpv {
+
+enum class IpoptFormulation { kPivots, kBarrier };
+
+/// Short name ("pivots", "barrier").
+const char* IpoptFormulationName(IpoptFormulation f);
+
+struct IpoptBackendOptions {
+  IpoptFormulation formulation = IpoptFormulation::kBarrier;
+  /// Phase 1 box |z_j| <= variable_bound on the (reduced) decision scalars,
+  /// which keeps phase 1 bounded. A certificate found with the box active is
+  /// not a certificate for the unbounded problem (the verdict layer rejects
+  /// it), so choose it well above the size of any solution of interest.
+  double variable_bound = 1e6;
+  /// Constraint generation is used when the problem has more sampled LMIs
+  /// than this (0: always when there are sampled LMIs; negative: never).
+  int constraint_generation_threshold = 64;
+  /// Sampled LMIs added per constraint-generation round (the most violated).
+  int constraint_generation_batch = 16;
+};
+
+/// An Ipopt-backed LmiSolver. Options are checked by Solve (InputError for a
+/// non-positive or NaN variable_bound or batch).
+std::unique_ptr<LmiSolver> MakeIpoptSolver(const IpoptBackendOptions& options = {});
+
+}  // namespace lpv
+
+#endif  // LPV_LMI_IPOPT_SOLVER_H_

@@ -1,0 +1,537 @@
+// The Ipopt backend of LmiSolver: phases, formulations, constraint
+// generation, status mapping and the process-wide lock (see
+// lpv/lmi/ipopt_solver.h and NOTES.md in this directory).
+#include "lpv/lmi/ipopt_solver.h"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <numeric>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lpv/core/error.h"
+#include "lpv/lmi/reduced_problem.h"
+#include "solvers/ipopt/lmi_nlp.h"
+
+namespace lpv {
+namespace {
+
+using ipopt_internal::LmiNlp;
+using ipopt_internal::NlpResult;
+using ipopt_internal::NlpSetup;
+using Clock = std::chrono::steady_clock;
+
+/// Ipopt 3.11 with MUMPS keeps global state: one solve at a time per process.
+std::mutex& IpoptMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+const char* IpoptStatusText(int status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+    default: return "unknown Ipopt status";
+  }
+}
+
+/// Every Ipopt application status mapped to the library's status. The NLPs
+/// posed here are always feasible (phase 1) or start strictly feasible
+/// (phase 2), so Ipopt's "infeasible" and restoration failures are numerical
+/// failures, never statements about the LMI; diverging iterates in phase 2
+/// (no box) mean the objective is unbounded below.
+SolverStatus MapIpoptStatus(int status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level:
+      return SolverStatus::kSolved;
+    case Ipopt::Diverging_Iterates:
+      return SolverStatus::kDualInfeasible;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return SolverStatus::kIterationLimit;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return SolverStatus::kTimeLimit;
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+    case Ipopt::Invalid_Problem_Definition:
+    case Ipopt::Invalid_Option:
+      return SolverStatus::kInvalidProblem;
+    case Ipopt::Infeasible_Problem_Detected:
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+    case Ipopt::User_Requested_Stop:
+    case Ipopt::Feasible_Point_Found:
+    case Ipopt::Restoration_Failed:
+    case Ipopt::Error_In_Step_Computation:
+    case Ipopt::Invalid_Number_Detected:
+    case Ipopt::Unrecoverable_Exception:
+    case Ipopt::NonIpopt_Exception_Thrown:
+    case Ipopt::Insufficient_Memory:
+    case Ipopt::Internal_Error:
+    default:
+      return SolverStatus::kNumericalFailure;
+  }
+}
+
+/// What one Ipopt call returned.
+struct CallOutcome {
+  int app_status = Ipopt::Internal_Error;
+  int iterations = 0;
+  NlpResult result;
+};
+
+/// Bookkeeping of one LmiSolver::Solve.
+struct SolveContext {
+  const ReducedProblem* reduced = nullptr;
+  const LmiSolveOptions* options = nullptr;
+  Clock::time_point deadline = Clock::time_point::max();
+  int iterations = 0;
+  int calls = 0;
+  std::string log;  // raw status trail
+};
+
+/// Ipopt tolerance of one barrier subproblem (centering). The gradient
+/// c - mu tr(G^{-1} G_k) is computed with a roundoff of about
+/// eps * cond(G) ~ 1e-16 / mu relative: asking for much less than 1e-6 makes
+/// the late subproblems stall at the roundoff floor (measured: 1e-9 stalled at
+/// a dual infeasibility of 2e-5 with 1e-7 step lengths). The duality gap
+/// bound mu * sum m_b, not the centering accuracy, sets the final accuracy.
+constexpr double kCenteringTolerance = 1e-6;
+
+/// Barrier weight of the next subproblem, from the Ipopt iterations the last
+/// one took (a long-step rule that adapts to the problem). A fixed factor
+/// was measured first on random common-Lyapunov margin problems: with
+/// n = 4..8, N = 10..100, 0.1 took 81-292 Ipopt iterations, 0.05 63-322,
+/// 0.02 57-356 and the least time; but with N = 200 blocks one-shot 0.02
+/// needed 255 and 161 iterations to recentre after the first two reductions
+/// (the Newton decrement after a reduction grows with sum m_b). Reducing fast
+/// while recentring is cheap and slowly when it is not keeps both cases low.
+double NextMu(double mu, int stage_iterations) {
+  if (stage_iterations <= 8) return 0.02 * mu;
+  if (stage_iterations <= 20) return 0.1 * mu;
+  return 0.3 * mu;
+}
+
+CallOutcome RunIpopt(NlpSetup setup, double tol, SolveContext& ctx) {
+  CallOutcome out;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::OptionsList& o = *app->Options();
+  o.SetStringValue("sb", "yes");
+  o.SetIntegerValue("print_level", ctx.options->verbose ? 5 : 0);
+  o.SetNumericValue("tol", tol);
+  o.SetNumericValue("acceptable_tol", std::max(100.0 * tol, 1e-6));
+  o.SetIntegerValue("acceptable_iter", 3);
+  o.SetStringValue("mu_strategy", "adaptive");
+  o.SetStringValue("hessian_approximation", "exact");
+  // MUMPS reserves mumps_mem_percent extra workspace (default 1000%) at every
+  // factorisation set-up; on these small dense KKT systems the page faults of
+  // that allocation dominated the time of a solve (perf). Ipopt enlarges it
+  // and refactors if MUMPS reports too little.
+  o.SetIntegerValue("mumps_mem_percent", 20);
+  const int remaining = std::max(1, ctx.options->max_iterations - ctx.iterations);
+  o.SetIntegerValue("max_iter", remaining);
+  if (setup.barrier) o.SetStringValue("hessian_constant", "no");
+  setup.deadline = ctx.deadline;
+  Ipopt::SmartPtr<LmiNlp> nlp = new LmiNlp(std::move(setup));
+  // "": no options file (an ipopt.opt in the working directory must not
+  // change what the library computes).
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
+    out.app_status = Ipopt::Invalid_Option;
+    return out;
+  }
+  out.app_status = static_cast<int>(app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(nlp)));
+  if (Ipopt::IsValid(app->Statistics())) out.iterations = app->Statistics()->IterationCount();
+  out.result = nlp->result();
+  ctx.iterations += out.iterations;
+  ++ctx.calls;
+  return out;
+}
+
+/// Smallest eigenvalue of every block in `blocks` at z.
+double MinEigenvalue(const ReducedProblem& rp, int b, const Eigen::VectorXd& z) {
+  const Eigen::MatrixXd G = rp.BlockValue(b, z);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(G, Eigen::EigenvaluesOnly);
+  return eig.eigenvalues()(0);
+}
+
+/// Outcome of solving on one set of blocks.
+struct SubResult {
+  SolverStatus status = SolverStatus::kNotSet;
+  Eigen::VectorXd z;
+  std::vector<Eigen::MatrixXd> duals;
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  bool phase1_infeasible = false;
+};
+
+class IpoptSolver final : public LmiSolver {
+ public:
+  explicit IpoptSolver(IpoptBackendOptions o) : o_(o) {}
+  std::string name() const override {
+    return std::string("ipopt-") + IpoptFormulationName(o_.formulation);
+  }
+  bool available() const override { return true; }
+  LmiSolution Solve(const LmiProblem& problem, const LmiSolveOptions& options) override;
+
+ private:
+  SubResult SolveBlocks(const std::vector<int>& vars, const std::vector<int>& blocks,
+                        const Eigen::VectorXd& z0, bool has_cost, SolveContext& ctx) const;
+  SubResult Phase1(const std::vector<int>& vars, const std::vector<int>& blocks,
+                   const Eigen::VectorXd& z0, double stop_t, SolveContext& ctx,
+                   double* t_out) const;
+  SubResult Phase2(const std::vector<int>& vars, const std::vector<int>& blocks,
+                   const Eigen::VectorXd& z1, SolveContext& ctx) const;
+  IpoptBackendOptions o_;
+};
+
+/// Phase 1: max t s.t. G_b(z) >= t I (b in blocks), |z| <= box.
+SubResult IpoptSolver::Phase1(const std::vector<int>& vars, const std::vector<int>& blocks,
+                              const Eigen::VectorXd& z0, double stop_t, SolveContext& ctx,
+                              double* t_out) const {
+  const ReducedProblem& rp = *ctx.reduced;
+  Eigen::VectorXd zs = z0.cwiseMax(-o_.variable_bound).cwiseMin(o_.variable_bound);
+  double lam = std::numeric_limits<double>::infinity();
+  for (int b : blocks) lam = std::min(lam, MinEigenvalue(rp, b, zs));
+  SubResult sub;
+  sub.z = zs;
+  if (!std::isfinite(lam)) {
+    sub.status = SolverStatus::kNumericalFailure;
+    ctx.log += "phase 1: non-finite block at the start; ";
+    return sub;
+  }
+  if (lam >= stop_t) {
+    *t_out = lam;
+    sub.status = SolverStatus::kSolved;
+    ctx.log += "phase 1: start strictly feasible; ";
+    return sub;
+  }
+  NlpSetup s;
+  s.reduced = &rp;
+  s.vars = vars;
+  s.blocks = blocks;
+  s.with_t = true;
+  s.box = o_.variable_bound;
+  s.z_start = zs;
+  s.t_start = lam - (1.0 + 0.1 * std::abs(lam));
+  s.stop_t = stop_t;
+  const double tol = ctx.options->tolerance;
+  NlpResult r;
+  int status = Ipopt::Internal_Error;
+  if (o_.formulation == IpoptFormulation::kPivots) {
+    s.barrier = false;
+    const CallOutcome c = RunIpopt(s, tol, ctx);
+    r = c.result;
+    status = c.app_status;
+  } else {
+    // Barrier path: mu from 1 down (NextMu) until the gap bound
+    // mu * sum m_b is below tol.
+    double total = 0.0;
+    for (int b : blocks) total += static_cast<double>(rp.blocks[static_cast<std::size_t>(b)].constant.rows());
+    s.barrier = true;
+    for (double mu = 1.0;;) {
+      s.mu = mu;
+      const CallOutcome c = RunIpopt(s, kCenteringTolerance, ctx);
+      mu = NextMu(mu, c.iterations);
+      status = c.app_status;
+      if (!c.result.have_final) break;
+      r = c.result;
+      if (r.early_stop || r.deadline_hit) break;
+      if (MapIpoptStatus(status) != SolverStatus::kSolved) break;
+      s.z_start = r.z;
+      s.t_start = r.t;
+      if (s.mu * total < tol * (1.0 + std::abs(r.t))) break;
+    }
+  }
+  sub.z = r.have_final ? r.z : zs;
+  sub.duals = r.duals;
+  *t_out = r.t;
+  if (r.deadline_hit) {
+    sub.status = SolverStatus::kTimeLimit;
+  } else if (r.early_stop) {
+    sub.status = SolverStatus::kSolved;
+  } else {
+    sub.status = MapIpoptStatus(status);
+    if (sub.status == SolverStatus::kDualInfeasible) sub.status = SolverStatus::kNumericalFailure;
+    if (sub.status == SolverStatus::kSolved && r.t < 0.0) sub.phase1_infeasible = true;
+  }
+  ctx.log += std::string("phase 1: ") + (r.early_stop ? "stopped at t = " : "t* = ") +
+             FormatNumber(r.t) + " (" + IpoptStatusText(status) + "); ";
+  return sub;
+}
+
+/// Phase 2: min c'z s.t. G_b(z) >= 0, from a strictly feasible z1.
+SubResult IpoptSolver::Phase2(const std::vector<int>& vars, const std::vector<int>& blocks,
+                              const Eigen::VectorXd& z1, SolveContext& ctx) const {
+  const ReducedProblem& rp = *ctx.reduced;
+  NlpSetup s;
+  s.reduced = &rp;
+  s.vars = vars;
+  s.blocks = blocks;
+  s.z_start = z1;
+  const double tol = ctx.options->tolerance;
+  NlpResult r;
+  int status = Ipopt::Internal_Error;
+  if (o_.formulation == IpoptFormulation::kPivots) {
+    const CallOutcome c = RunIpopt(s, tol, ctx);
+    r = c.result;
+    status = c.app_status;
+  } else {
+    double total = 0.0;
+    for (int b : blocks) total += static_cast<double>(rp.blocks[static_cast<std::size_t>(b)].constant.rows());
+    double obj0 = 0.0;
+    for (int j : vars) obj0 += rp.cost(j) * z1(j);
+    s.barrier = true;
+    for (double mu = (1.0 + std::abs(obj0)) / std::max(1.0, total);;) {
+      s.mu = mu;
+      const CallOutcome c = RunIpopt(s, kCenteringTolerance, ctx);
+      mu = NextMu(mu, c.iterations);
+      status = c.app_status;
+      if (!c.result.have_final) break;
+      r = c.result;
+      if (r.deadline_hit || MapIpoptStatus(status) != SolverStatus::kSolved) break;
+      s.z_start = r.z;
+      if (s.mu * total < tol * (1.0 + std::abs(r.objective))) break;
+    }
+  }
+  SubResult sub;
+  sub.z = r.have_final ? r.z : z1;
+  sub.duals = r.duals;
+  sub.status = r.deadline_hit ? SolverStatus::kTimeLimit : MapIpoptStatus(status);
+  double obj = 0.0;
+  for (int j : vars) obj += rp.cost(j) * sub.z(j);
+  sub.objective = obj;
+  ctx.log += std::string("phase 2: ") + IpoptStatusText(status) + "; ";
+  return sub;
+}
+
+SubResult IpoptSolver::SolveBlocks(const std::vector<int>& vars, const std::vector<int>& blocks,
+                                   const Eigen::VectorXd& z0, bool has_cost,
+                                   SolveContext& ctx) const {
+  // Phase 1 stops once the point is inside by 1e-3 of the data's scale:
+  // enough for the verdict's rounding allowance (~1e-14 relative) and for
+  // phase 2 to start away from the boundary.
+  double scale = 1.0;
+  for (int b : blocks) {
+    const ReducedBlock& rb = ctx.reduced->blocks[static_cast<std::size_t>(b)];
+    scale = std::max(scale, rb.constant.cwiseAbs().maxCoeff());
+  }
+  double t1 = 0.0;
+  SubResult p1 = Phase1(vars, blocks, z0, 1e-3 * scale, ctx, &t1);
+  if (p1.status != SolverStatus::kSolved || p1.phase1_infeasible) {
+    if (p1.phase1_infeasible) p1.status = SolverStatus::kPrimalInfeasible;
+    return p1;
+  }
+  if (!(t1 > 0.0)) {
+    // Phase 1 converged to t* = 0 (to roundoff): the set has no interior
+    // point; neither verdict can be claimed from here.
+    p1.status = SolverStatus::kNumericalFailure;
+    ctx.log += "phase 1: no strictly feasible point (t* <= 0 without certificate); ";
+    return p1;
+  }
+  if (!has_cost) return p1;
+  return Phase2(vars, blocks, p1.z, ctx);
+}
+
+void CheckBackendOptions(const IpoptBackendOptions& o, const LmiSolveOptions& options) {
+  const std::string source = "ipopt solver options";
+  if (!(o.variable_bound > 0.0) || !std::isfinite(o.variable_bound)) {
+    ThrowInputError(source, "variable_bound", "must be finite and positive",
+                    FormatNumber(o.variable_bound));
+  }
+  if (o.constraint_generation_batch <= 0) {
+    ThrowInputError(source, "constraint_generation_batch", "must be positive",
+                    std::to_string(o.constraint_generation_batch));
+  }
+  CheckSolveOptions(options, source);
+}
+
+LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions& options) {
+  CheckBackendOptions(o_, options);
+  const Clock::time_point start = Clock::now();
+  const auto elapsed = [&start] {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  LmiSolution sol;
+  sol.solver = name();
+  const int nx = problem.num_scalars();
+  sol.x = Eigen::VectorXd::Zero(nx);
+  if (problem.lmis().empty() || nx == 0) {
+    sol.status = SolverStatus::kInvalidProblem;
+    sol.raw_status = "ipopt backend needs at least one LMI and one decision scalar";
+    sol.seconds = elapsed();
+    return sol;
+  }
+  if (options.warm_start != nullptr && options.warm_start->x.size() != nx) {
+    ThrowInputError("ipopt solver options", "warm_start.x",
+                    "has the wrong size (expected " + std::to_string(nx) + ")",
+                    std::to_string(options.warm_start->x.size()));
+  }
+
+  std::lock_guard<std::mutex> lock(IpoptMutex());
+  const ReducedProblem rp = ReduceProblem(problem);
+  if (!rp.equalities_consistent) {
+    sol.status = SolverStatus::kPrimalInfeasible;
+    sol.x = rp.x0;
+    sol.raw_status = "equality constraints inconsistent (least-squares residual " +
+                     FormatNumber(rp.equality_residual) + "); Ipopt not called";
+    sol.seconds = elapsed();
+    return sol;
+  }
+  SolveContext ctx;
+  ctx.reduced = &rp;
+  ctx.options = &options;
+  if (std::isfinite(options.time_limit_seconds)) {
+    ctx.deadline = start + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(options.time_limit_seconds));
+  }
+
+  // NLP variables: the reduced scalars that appear in some block. A scalar
+  // in no block with a nonzero cost makes the objective unbounded.
+  std::vector<int> vars;
+  bool free_direction_with_cost = false;
+  const double c_scale = std::max(1.0, rp.cost.size() > 0 ? rp.cost.cwiseAbs().maxCoeff() : 0.0);
+  for (int j = 0; j < rp.num_reduced; ++j) {
+    if (rp.used[static_cast<std::size_t>(j)]) {
+      vars.push_back(j);
+    } else if (std::abs(rp.cost(j)) > 1e-12 * c_scale) {
+      free_direction_with_cost = true;
+    }
+  }
+  bool has_cost = false;
+  for (int j : vars) has_cost = has_cost || rp.cost(j) != 0.0;
+
+  Eigen::VectorXd z0 = Eigen::VectorXd::Zero(rp.num_reduced);
+  if (options.warm_start != nullptr) {
+    const Eigen::VectorXd dx = options.warm_start->x - rp.x0;
+    z0 = rp.T.size() == 0 ? dx : Eigen::VectorXd(rp.T.transpose() * dx);
+    if (!z0.allFinite()) {
+      ThrowInputError("ipopt solver options", "warm_start.x", "has a NaN or infinite entry");
+    }
+  }
+
+  // Blocks: required always; sampled lazily when there are many of them.
+  std::vector<int> required;
+  std::vector<int> sampled;
+  for (int b = 0; b < static_cast<int>(problem.lmis().size()); ++b) {
+    (problem.lmis()[static_cast<std::size_t>(b)].role == LmiRole::kSampled ? sampled : required)
+        .push_back(b);
+  }
+  const bool use_cg = o_.constraint_generation_threshold >= 0 &&
+                      static_cast<int>(sampled.size()) > o_.constraint_generation_threshold;
+  std::vector<int> active = required;
+  std::vector<char> in_active(problem.lmis().size(), 0);
+  for (int b : required) in_active[static_cast<std::size_t>(b)] = 1;
+  if (!use_cg) {
+    for (int b : sampled) in_active[static_cast<std::size_t>(b)] = 1;
+  } else {
+    std::vector<int> first;
+    if (options.warm_start != nullptr) {
+      for (int b : options.warm_start->active_lmis) {
+        if (b >= 0 && b < static_cast<int>(in_active.size())) first.push_back(b);
+      }
+    }
+    // Evenly spaced sampled LMIs, then the most violated at z0.
+    const int batch = o_.constraint_generation_batch;
+    const int ns = static_cast<int>(sampled.size());
+    for (int i = 0; i < std::min(batch, ns); ++i) {
+      first.push_back(sampled[static_cast<std::size_t>(
+          (static_cast<long long>(i) * ns) / std::min(batch, ns))]);
+    }
+    for (int b : first) in_active[static_cast<std::size_t>(b)] = 1;
+  }
+  active.clear();
+  for (int b = 0; b < static_cast<int>(in_active.size()); ++b) {
+    if (in_active[static_cast<std::size_t>(b)]) active.push_back(b);
+  }
+
+  SubResult sub;
+  int rounds = 0;
+  for (;;) {
+    ++rounds;
+    sub = SolveBlocks(vars, active, z0, has_cost, ctx);
+    if (!use_cg || sub.status != SolverStatus::kSolved) break;
+    // Check every inactive sampled LMI at the subproblem's solution; add the
+    // most violated ones. Violation tolerance: the solve tolerance relative
+    // to the block's scale.
+    std::vector<std::pair<double, int>> violated;
+    for (int b : sampled) {
+      if (in_active[static_cast<std::size_t>(b)]) continue;
+      const ReducedBlock& rb = rp.blocks[static_cast<std::size_t>(b)];
+      const double lam = MinEigenvalue(rp, b, sub.z);
+      const double tol_b =
+          (has_cost ? options.tolerance : 0.0) * std::max(1.0, rb.constant.cwiseAbs().maxCoeff());
+      if (!(lam > (has_cost ? -tol_b : 0.0))) violated.emplace_back(lam, b);
+    }
+    ctx.log += "round " + std::to_string(rounds) + ": " + std::to_string(active.size()) +
+               " active, " + std::to_string(violated.size()) + " violated; ";
+    if (violated.empty()) break;
+    std::sort(violated.begin(), violated.end());
+    const std::size_t add =
+        std::min(violated.size(), static_cast<std::size_t>(o_.constraint_generation_batch));
+    for (std::size_t i = 0; i < add; ++i) {
+      in_active[static_cast<std::size_t>(violated[i].second)] = 1;
+      active.push_back(violated[i].second);
+    }
+    std::sort(active.begin(), active.end());
+    z0 = sub.z;
+  }
+
+  sol.x = rp.Expand(sub.z);
+  sol.lmi_duals = sub.duals;
+  if (sol.lmi_duals.size() != problem.lmis().size()) sol.lmi_duals.clear();
+  if (!sol.lmi_duals.empty()) sol.equality_duals = rp.EqualityDuals(problem, sol.lmi_duals);
+  if (use_cg) sol.active_lmis = active;
+  sol.primal_objective = problem.objective().dot(sol.x) + problem.objective_constant();
+  if (!sol.lmi_duals.empty() && sub.status == SolverStatus::kSolved && has_cost) {
+    // Dual value of min c'z s.t. G_b(z) >= 0: offset - sum_b <Z_b, G_b0>.
+    double d = rp.cost_offset;
+    for (std::size_t b = 0; b < rp.blocks.size(); ++b) {
+      d -= rp.blocks[b].constant.cwiseProduct(sol.lmi_duals[b]).sum();
+    }
+    sol.dual_objective = d;
+  }
+  sol.status = sub.status;
+  if (sol.status == SolverStatus::kSolved && free_direction_with_cost) {
+    sol.status = SolverStatus::kDualInfeasible;
+    ctx.log += "a scalar with nonzero cost appears in no LMI (objective unbounded); ";
+  }
+  sol.iterations = ctx.iterations;
+  sol.subproblems = ctx.calls;
+  sol.raw_status = ctx.log;
+  sol.seconds = elapsed();
+  return sol;
+}
+
+}  // namespace
+
+const char* IpoptFormulationName(IpoptFormulation f) {
+  return f == IpoptFormulation::kPivots ? "pivots" : "barrier";
+}
+
+std::unique_ptr<LmiSolver> MakeIpoptSolver(const IpoptBackendOptions& options) {
+  return std::make_unique<IpoptSolver>(options);
+}
+
+}  // namespace lpv

@@ -1,0 +1,376 @@
+// Tests of the Ipopt backend (solvers/ipopt) on problems with known answers,
+// against the CSDP backend (the second opinion), and of its statuses.
+//
+// Every verdict below comes from lpv/lmi/verdict.h (the independent
+// eigenvalue and certificate checks), never from the solver's status.
+//
+// Tolerances. The barrier path stops when the duality-gap bound
+// mu * sum(block sizes) is below the solve tolerance (1e-8 relative); the
+// centering of each subproblem is only 1e-6 accurate (see ipopt_solver.cc),
+// which moves the optimum by far less than the gap. Optima are compared with
+// CSDP (itself 1e-8) to 1e-6 relative: the benchmark's agreement goal, two
+// orders above either solver's tolerance, and far below the O(1) error of a
+// wrong formulation.
+#include "lpv/lmi/ipopt_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "lpv/core/error.h"
+#include "lpv/lmi/csdp_solver.h"
+#include "lpv/lmi/lmi_problem.h"
+#include "lpv/lmi/lmi_solver.h"
+#include "lpv/lmi/verdict.h"
+#include "tests/support/input_error_of.h"
+#include "tests/support/lmi_test_problems.h"
+
+namespace lpv {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using testing::LyapunovSolution;
+using testing::MakeMarginProblem;
+using testing::MinLmiEigenvalue;
+using testing::RandomPolytope;
+
+LmiSolution SolveIpopt(const LmiProblem& problem, IpoptFormulation f,
+                       LmiSolveOptions options = {}) {
+  IpoptBackendOptions o;
+  o.formulation = f;
+  return MakeIpoptSolver(o)->Solve(problem, options);
+}
+
+class IpoptFormulationTest : public ::testing::TestWithParam<IpoptFormulation> {};
+
+INSTANTIATE_TEST_SUITE_P(Formulations, IpoptFormulationTest,
+                         ::testing::Values(IpoptFormulation::kBarrier, IpoptFormulation::kPivots),
+                         [](const ::testing::TestParamInfo<IpoptFormulation>& param_info) {
+                           return std::string(IpoptFormulationName(param_info.param));
+                         });
+
+TEST(IpoptSolverTest, NamesAndDefaults) {
+  EXPECT_EQ(MakeIpoptSolver()->name(), "ipopt-barrier");
+  IpoptBackendOptions o;
+  o.formulation = IpoptFormulation::kPivots;
+  EXPECT_EQ(MakeIpoptSolver(o)->name(), "ipopt-pivots");
+  EXPECT_TRUE(MakeIpoptSolver()->available());
+}
+
+// min tr P s.t. A'P + PA <= -I, P >= 0. Every feasible P equals
+// int e^{A't} Q e^{At} dt with Q >= I, so P >= P_L (the solution of
+// A'P + PA = -I) and tr P >= tr P_L, with equality only at P_L: the optimum
+// is P_L, and ||P - P_L||_2 <= tr(P - P_L).
+TEST_P(IpoptFormulationTest, SingleStableMatrixGivesLyapunovSolution) {
+  MatrixXd A(2, 2);
+  A << 0, 1, -2, -3;
+  LmiProblem problem;
+  const VariableId pv = problem.AddSymmetric("P", 2);
+  const LmiExpression P = problem.Var(pv);
+  const MatrixXd I = MatrixXd::Identity(2, 2);
+  problem.AddLmi("lyapunov", -(A.transpose() * P + P * A) - LmiExpression::Constant(I));
+  problem.AddLmi("P_psd", P);
+  problem.SetObjective(problem.TraceFunctional(pv, I));
+  const LmiSolution sol = SolveIpopt(problem, GetParam());
+  ASSERT_EQ(sol.status, SolverStatus::kSolved) << sol.raw_status;
+  const MatrixXd PL = LyapunovSolution(A, I);
+  ASSERT_LT((A.transpose() * PL + PL * A + I).norm(), 1e-12);
+  const MatrixXd Ps = problem.VariableValue(pv, sol.x);
+  EXPECT_LT((Ps - PL).cwiseAbs().maxCoeff(), 1e-6) << "P =\n" << Ps << "\nP_L =\n" << PL;
+  EXPECT_NEAR(sol.primal_objective, PL.trace(), 1e-6 * PL.trace());
+  EXPECT_NEAR(sol.dual_objective, PL.trace(), 1e-6 * PL.trace());
+  EXPECT_GT(sol.iterations, 0);
+  std::cout << "[" << sol.solver << "] Lyapunov 2x2: max |P - P_L| = "
+            << (Ps - PL).cwiseAbs().maxCoeff() << ", " << sol.iterations << " iterations in "
+            << sol.subproblems << " Ipopt calls, " << sol.seconds << " s\n";
+}
+
+// A'P + PA <= -I with P >= I implies A Hurwitz; A has the eigenvalue +1.
+TEST_P(IpoptFormulationTest, UnstableMatrixIsInfeasibleWithVerifiedCertificate) {
+  MatrixXd A(2, 2);
+  A << 1, 1, 0, -2;
+  LmiProblem problem;
+  const VariableId pv = problem.AddSymmetric("P", 2);
+  const LmiExpression P = problem.Var(pv);
+  const MatrixXd I = MatrixXd::Identity(2, 2);
+  problem.AddLmi("lyapunov", -(A.transpose() * P + P * A) - LmiExpression::Constant(I));
+  problem.AddLmi("P_ge_I", P - LmiExpression::Constant(I));
+  const LmiSolution sol = SolveIpopt(problem, GetParam());
+  EXPECT_EQ(sol.status, SolverStatus::kPrimalInfeasible) << sol.raw_status;
+  const VerdictReport v = Verify(problem, sol);
+  EXPECT_EQ(v.verdict, Verdict::kInfeasible) << v.summary;
+  EXPECT_TRUE(v.certificate.passed) << v.certificate.reason;
+  std::cout << "[" << sol.solver << "] unstable A: " << v.summary << "\n";
+}
+
+// A1 = [[-1, 10], [0, -1]] and A2 = A1' are Hurwitz, but (A1 + A2)/2 has the
+// eigenvalue +4: averaging A_i'P + PA_i < 0 would make it Hurwitz, so no
+// common quadratic Lyapunov function exists.
+TEST_P(IpoptFormulationTest, HurwitzPairWithoutCommonLyapunovFunctionIsInfeasible) {
+  MatrixXd A1(2, 2);
+  A1 << -1, 10, 0, -1;
+  const MatrixXd A2 = A1.transpose();
+  ASSERT_NEAR((0.5 * (A1 + A2)).eigenvalues().real().maxCoeff(), 4.0, 1e-12);
+  LmiProblem problem;
+  const VariableId pv = problem.AddSymmetric("P", 2);
+  const LmiExpression P = problem.Var(pv);
+  const MatrixXd I = MatrixXd::Identity(2, 2);
+  for (const MatrixXd& A : {A1, A2}) {
+    problem.AddLmi("vertex", -(A.transpose() * P + P * A) - LmiExpression::Constant(I));
+  }
+  problem.AddLmi("P_ge_I", P - LmiExpression::Constant(I));
+  const LmiSolution sol = SolveIpopt(problem, GetParam());
+  const VerdictReport v = Verify(problem, sol);
+  // Never a wrong verdict; the default formulation must also find the
+  // certificate. (The pivot formulation ends this phase 1 with
+  // Invalid_Number_Detected at t* = -1.0 and unusable multipliers: unknown.)
+  EXPECT_NE(v.verdict, Verdict::kFeasible) << v.summary;
+  if (GetParam() == IpoptFormulation::kBarrier) {
+    EXPECT_EQ(v.verdict, Verdict::kInfeasible) << v.summary << " / " << sol.raw_status;
+  }
+  // Frozen stability alone would have said "stable": the certificate is the
+  // only thing that can say otherwise.
+  EXPECT_LT(A1.eigenvalues().real().maxCoeff(), 0.0);
+}
+
+// A stable pair with a common P: the verdict is feasible with a positive slack.
+TEST_P(IpoptFormulationTest, StablePolytopeIsFeasible) {
+  const std::vector<MatrixXd> As = RandomPolytope(3, 4, 1.0, 0.1, 7);
+  LmiProblem problem;
+  const VariableId pv = problem.AddSymmetric("P", 3);
+  const LmiExpression P = problem.Var(pv);
+  const MatrixXd I = MatrixXd::Identity(3, 3);
+  for (const MatrixXd& A : As) problem.AddLmi("vertex", -(A.transpose() * P + P * A), 1.0);
+  problem.AddLmi("P_ge_I", P, 1.0);
+  const LmiSolution sol = SolveIpopt(problem, GetParam());
+  EXPECT_EQ(sol.status, SolverStatus::kSolved) << sol.raw_status;
+  const VerdictReport v = Verify(problem, sol);
+  EXPECT_EQ(v.verdict, Verdict::kFeasible) << v.summary;
+  EXPECT_GT(v.feasibility.worst_slack, 0.0);
+}
+
+// Exactly on the boundary: A = [[0, 2], [-2, 0]] is marginally stable,
+// A'P + PA = 0 at P = I, and no P >= I gives A'P + PA < 0 (the trace of
+// A'P + PA is 0 for every symmetric P... since tr(A'P + PA) = 2 tr(PA) = 0
+// for skew A). So {P >= I, -(A'P + PA) >= 0} is non-empty without interior:
+// neither "feasible" (no strictly interior point) nor "infeasible" (a point
+// exists) is true of the strict problem. The verdict must be unknown.
+TEST_P(IpoptFormulationTest, BoundaryProblemNeverGetsAWrongVerdict) {
+  MatrixXd A(2, 2);
+  A << 0, 2, -2, 0;
+  LmiProblem problem;
+  const VariableId pv = problem.AddSymmetric("P", 2);
+  const LmiExpression P = problem.Var(pv);
+  const MatrixXd I = MatrixXd::Identity(2, 2);
+  problem.AddLmi("lyapunov", -(A.transpose() * P + P * A));
+  problem.AddLmi("P_ge_I", P - LmiExpression::Constant(I));
+  const LmiSolution sol = SolveIpopt(problem, GetParam());
+  const VerdictReport v = Verify(problem, sol);
+  EXPECT_EQ(v.verdict, Verdict::kUnknown) << v.summary << " / " << sol.raw_status;
+  // The same for CSDP.
+  const LmiSolution cs = MakeCsdpSolver()->Solve(problem, {});
+  EXPECT_EQ(Verify(problem, cs).verdict, Verdict::kUnknown);
+}
+
+// Random common-Lyapunov margin problems: optima agree with CSDP to 1e-6
+// relative (absolute where |t*| < 1), and so do the signs of t* (the
+// verdicts of the stability question).
+TEST(IpoptSolverTest, RandomMarginProblemsAgreeWithCsdp) {
+  int compared = 0;
+  for (int n : {2, 3, 5}) {
+    for (int N : {2, 6, 20}) {
+      for (double shift : {0.5, 0.05}) {
+        const auto mp = MakeMarginProblem(
+            RandomPolytope(n, N, shift, 0.3, static_cast<std::uint32_t>(100 * n + N)), 100.0,
+            LmiRole::kSampled);
+        const LmiSolution ip = MakeIpoptSolver()->Solve(mp->problem, {});
+        const LmiSolution cs = MakeCsdpSolver()->Solve(mp->problem, {});
+        ASSERT_EQ(cs.status, SolverStatus::kSolved) << cs.raw_status;
+        ASSERT_EQ(ip.status, SolverStatus::kSolved) << ip.raw_status;
+        const double scale = std::max(1.0, std::abs(cs.primal_objective));
+        EXPECT_NEAR(ip.primal_objective, cs.primal_objective, 1e-6 * scale)
+            << "n " << n << " N " << N << " shift " << shift << ": " << ip.raw_status;
+        // The point returned is feasible to the solve tolerance.
+        EXPECT_GT(MinLmiEigenvalue(mp->problem, ip.x), -1e-7);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 18);
+}
+
+// Constraint generation gives the one-shot optimum with fewer LMIs active.
+TEST(IpoptSolverTest, ConstraintGenerationMatchesOneShot) {
+  const auto mp =
+      MakeMarginProblem(RandomPolytope(4, 200, 0.5, 0.3, 11), 100.0, LmiRole::kSampled);
+  IpoptBackendOptions all;
+  all.constraint_generation_threshold = -1;
+  const LmiSolution one = MakeIpoptSolver(all)->Solve(mp->problem, {});
+  const LmiSolution cg = MakeIpoptSolver()->Solve(mp->problem, {});
+  ASSERT_EQ(one.status, SolverStatus::kSolved) << one.raw_status;
+  ASSERT_EQ(cg.status, SolverStatus::kSolved) << cg.raw_status;
+  EXPECT_TRUE(one.active_lmis.empty());
+  ASSERT_FALSE(cg.active_lmis.empty());
+  EXPECT_LT(cg.active_lmis.size(), mp->problem.lmis().size());
+  EXPECT_NEAR(cg.primal_objective, one.primal_objective,
+              1e-6 * std::max(1.0, std::abs(one.primal_objective)));
+  // Every LMI, active or not, holds at the constraint-generation point.
+  EXPECT_GT(MinLmiEigenvalue(mp->problem, cg.x), -1e-7);
+  std::cout << "[ipopt] N = 200: one-shot " << one.seconds << " s, constraint generation "
+            << cg.seconds << " s with " << cg.active_lmis.size() << " of "
+            << mp->problem.lmis().size() << " LMIs active\n";
+}
+
+// A warm start (x and the active set of a previous solve) reaches the same
+// optimum.
+TEST(IpoptSolverTest, WarmStartReachesTheSameOptimum) {
+  const auto mp =
+      MakeMarginProblem(RandomPolytope(3, 100, 0.3, 0.3, 5), 100.0, LmiRole::kSampled);
+  const LmiSolution cold = MakeIpoptSolver()->Solve(mp->problem, {});
+  ASSERT_EQ(cold.status, SolverStatus::kSolved) << cold.raw_status;
+  LmiSolveOptions o;
+  o.warm_start = &cold;
+  const LmiSolution warm = MakeIpoptSolver()->Solve(mp->problem, o);
+  ASSERT_EQ(warm.status, SolverStatus::kSolved) << warm.raw_status;
+  EXPECT_NEAR(warm.primal_objective, cold.primal_objective,
+              1e-6 * std::max(1.0, std::abs(cold.primal_objective)));
+  // The active set carried over: no further constraint-generation round
+  // added LMIs beyond it.
+  EXPECT_EQ(warm.active_lmis.size(), cold.active_lmis.size());
+}
+
+// Equalities are eliminated; tr P = n as an equality must give CSDP's optimum.
+TEST(IpoptSolverTest, EqualityConstrainedProblemAgreesWithCsdp) {
+  const std::vector<MatrixXd> As = RandomPolytope(3, 5, 0.4, 0.3, 3);
+  LmiProblem problem;
+  const VariableId pv = problem.AddSymmetric("P", 3);
+  const VariableId tv = problem.AddScalar("t");
+  const LmiExpression P = problem.Var(pv);
+  const MatrixXd I = MatrixXd::Identity(3, 3);
+  for (const MatrixXd& A : As) {
+    problem.AddLmi("vertex", -(A.transpose() * P + P * A) - problem.Scaled(tv, I));
+  }
+  problem.AddLmi("P >= tI", P - problem.Scaled(tv, I));
+  // tr P = 3 written as the 1x1 equality (P00 + P11 + P22 - 3) = 0.
+  const MatrixXd e = MatrixXd::Ones(1, 3);
+  LmiExpression trace = LmiExpression::Constant(-3.0 * MatrixXd::Ones(1, 1));
+  for (int i = 0; i < 3; ++i) {
+    MatrixXd ei = MatrixXd::Zero(1, 3);
+    ei(0, i) = 1.0;
+    trace += ei * P * ei.transpose();
+  }
+  problem.AddEquality("trace", trace);
+  VectorXd c = VectorXd::Zero(problem.num_scalars());
+  c(problem.variable(tv).offset) = -1.0;
+  problem.SetObjective(c);
+  const LmiSolution ip = MakeIpoptSolver()->Solve(problem, {});
+  const LmiSolution cs = MakeCsdpSolver()->Solve(problem, {});
+  ASSERT_EQ(ip.status, SolverStatus::kSolved) << ip.raw_status;
+  ASSERT_EQ(cs.status, SolverStatus::kSolved) << cs.raw_status;
+  EXPECT_NEAR(ip.primal_objective, cs.primal_objective, 1e-6);
+  EXPECT_NEAR(problem.VariableValue(pv, ip.x).trace(), 3.0, 1e-9);
+}
+
+TEST(IpoptSolverTest, IterationLimitIsReported) {
+  const auto mp = MakeMarginProblem(RandomPolytope(4, 10, 0.5, 0.3, 1), 100.0, LmiRole::kRequired);
+  LmiSolveOptions o;
+  o.max_iterations = 3;
+  const LmiSolution sol = MakeIpoptSolver()->Solve(mp->problem, o);
+  EXPECT_EQ(sol.status, SolverStatus::kIterationLimit) << sol.raw_status;
+  EXPECT_LE(sol.iterations, 3 + 1);
+}
+
+TEST(IpoptSolverTest, TimeLimitIsReported) {
+  const auto mp =
+      MakeMarginProblem(RandomPolytope(6, 60, 0.5, 0.3, 2), 100.0, LmiRole::kRequired);
+  LmiSolveOptions o;
+  o.time_limit_seconds = 1e-4;
+  const LmiSolution sol = MakeIpoptSolver()->Solve(mp->problem, o);
+  EXPECT_EQ(sol.status, SolverStatus::kTimeLimit) << sol.raw_status;
+}
+
+// Data so large that the factorisations overflow: a status, not a crash or
+// an exception.
+TEST(IpoptSolverTest, OverflowInEvaluationIsANumericalFailure) {
+  LmiProblem problem;
+  const VariableId pv = problem.AddSymmetric("P", 2);
+  MatrixXd A(2, 2);
+  A << 1e200, 1e200, 0, -1e200;
+  const LmiExpression P = problem.Var(pv);
+  problem.AddLmi("huge", -(A.transpose() * P + P * A));
+  problem.AddLmi("P", P - LmiExpression::Constant(MatrixXd::Identity(2, 2)));
+  const LmiSolution sol = MakeIpoptSolver()->Solve(problem, {});
+  EXPECT_EQ(sol.status, SolverStatus::kNumericalFailure) << sol.raw_status;
+  EXPECT_NE(Verify(problem, sol).verdict, Verdict::kFeasible);
+}
+
+TEST(IpoptSolverTest, UnboundedObjectiveIsDualInfeasible) {
+  // min -p s.t. p >= 1: unbounded below.
+  LmiProblem problem;
+  const VariableId pv = problem.AddScalar("p");
+  problem.AddLmi("p >= 1", problem.Var(pv) - LmiExpression::Constant(MatrixXd::Ones(1, 1)));
+  problem.SetObjective(-VectorXd::Ones(1));
+  const LmiSolution sol = MakeIpoptSolver()->Solve(problem, {});
+  EXPECT_EQ(sol.status, SolverStatus::kDualInfeasible) << sol.raw_status;
+}
+
+TEST(IpoptSolverTest, InvalidOptionsAndProblemsAreRejected) {
+  const auto mp = MakeMarginProblem(RandomPolytope(2, 2, 0.5, 0.3, 1), 10.0, LmiRole::kRequired);
+  LmiSolveOptions bad;
+  bad.max_iterations = 0;
+  EXPECT_THROW(MakeIpoptSolver()->Solve(mp->problem, bad), InputError);
+  bad = {};
+  bad.tolerance = std::nan("");
+  EXPECT_THROW(MakeIpoptSolver()->Solve(mp->problem, bad), InputError);
+  bad = {};
+  bad.time_limit_seconds = -1.0;
+  EXPECT_THROW(MakeIpoptSolver()->Solve(mp->problem, bad), InputError);
+  IpoptBackendOptions bo;
+  bo.variable_bound = 0.0;
+  EXPECT_THROW(MakeIpoptSolver(bo)->Solve(mp->problem, {}), InputError);
+  LmiSolution wrong;
+  wrong.x = VectorXd::Zero(1);
+  LmiSolveOptions ws;
+  ws.warm_start = &wrong;
+  EXPECT_THROW(MakeIpoptSolver()->Solve(mp->problem, ws), InputError);
+  LmiProblem empty;
+  EXPECT_EQ(MakeIpoptSolver()->Solve(empty, {}).status, SolverStatus::kInvalidProblem);
+}
+
+// Ipopt 3.11's MUMPS is not thread-safe: the backend serialises solves.
+// Solving from four threads at once must give the sequential answers.
+TEST(IpoptSolverTest, ConcurrentSolvesAgreeWithSequential) {
+  std::vector<std::unique_ptr<testing::MarginProblem>> problems;
+  for (int i = 0; i < 4; ++i) {
+    problems.push_back(MakeMarginProblem(RandomPolytope(3, 8, 0.4, 0.3, 50 + i), 100.0,
+                                         LmiRole::kRequired));
+  }
+  std::vector<double> sequential;
+  for (const auto& mp : problems) {
+    sequential.push_back(MakeIpoptSolver()->Solve(mp->problem, {}).primal_objective);
+  }
+  std::vector<double> concurrent(problems.size(), std::nan(""));
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    threads.emplace_back([&, i] {
+      for (int rep = 0; rep < 2; ++rep) {
+        concurrent[i] = MakeIpoptSolver()->Solve(problems[i]->problem, {}).primal_objective;
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    // Same data, same deterministic algorithm: identical to the last bit.
+    EXPECT_EQ(concurrent[i], sequential[i]) << i;
+  }
+}
+
+}  // namespace
+}  // namespace lpv
