@@ -1,15 +1,24 @@
 # One GoogleTest executable per *_test.cc (named after its unit), registered with CTest.
 # tests/support/*.cc (shared helpers, among them the malloc counter, which
-# interposes the C allocator of the program) is compiled into every test
-# executable. In the sanitizer build LPV_SANITIZE is defined so that the
-# counter leaves malloc to ASan.
+# interposes the C allocator of the program) is compiled once, as an object
+# library whose objects are linked into every test executable (compiling them
+# per test made the sanitizer build spend minutes on the same Eigen-heavy
+# helpers 45 times). In the sanitizer build LPV_SANITIZE is defined so that
+# the counter leaves malloc to ASan.
 file(GLOB_RECURSE LPV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 list(FILTER LPV_TEST_SOURCES EXCLUDE REGEX "/consumer/")
 file(GLOB LPV_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cc)
+add_library(lpv_test_support OBJECT ${LPV_TEST_SUPPORT_SOURCES})
+target_link_libraries(lpv_test_support PRIVATE lpv lpv_warnings GTest::gtest)
+target_compile_definitions(lpv_test_support PRIVATE
+  LPV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LPV_CLI_PATH="$<TARGET_FILE:lpv_cli>"
+  $<$<BOOL:${LPV_SANITIZE}>:LPV_SANITIZE>)
 foreach(src ${LPV_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src} ${LPV_TEST_SUPPORT_SOURCES})
-  target_link_libraries(${name} PRIVATE lpv lpv_warnings GTest::gtest GTest::gtest_main)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE lpv_test_support lpv lpv_warnings GTest::gtest
+                                        GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     LPV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LPV_CLI_PATH="$<TARGET_FILE:lpv_cli>"

@@ -111,6 +111,10 @@ struct SolveContext {
   int iterations = 0;
   int calls = 0;
   std::string log;  // raw status trail
+  /// One application per Solve, initialised once: creating and
+  /// initialising one per Ipopt call (option registry, journals) was a
+  /// visible part of the time of small solves.
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
 };
 
 /// Ipopt tolerance of one barrier subproblem (centering). The gradient
@@ -137,33 +141,38 @@ double NextMu(double mu, int stage_iterations) {
 
 CallOutcome RunIpopt(NlpSetup setup, double tol, SolveContext& ctx) {
   CallOutcome out;
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  Ipopt::OptionsList& o = *app->Options();
-  o.SetStringValue("sb", "yes");
-  o.SetIntegerValue("print_level", ctx.options->verbose ? 5 : 0);
+  if (Ipopt::IsNull(ctx.app)) {
+    ctx.app = IpoptApplicationFactory();
+    Ipopt::OptionsList& o = *ctx.app->Options();
+    o.SetStringValue("sb", "yes");
+    o.SetIntegerValue("print_level", ctx.options->verbose ? 5 : 0);
+    o.SetIntegerValue("acceptable_iter", 3);
+    o.SetStringValue("mu_strategy", "adaptive");
+    o.SetStringValue("hessian_approximation", "exact");
+    // MUMPS reserves mumps_mem_percent extra workspace (default 1000%) at
+    // every factorisation set-up; on these small dense KKT systems the page
+    // faults of that allocation dominated the time of a solve (perf). Ipopt
+    // enlarges it and refactors if MUMPS reports too little.
+    o.SetIntegerValue("mumps_mem_percent", 20);
+    // "": no options file (an ipopt.opt in the working directory must not
+    // change what the library computes).
+    if (ctx.app->Initialize("") != Ipopt::Solve_Succeeded) {
+      ctx.app = nullptr;
+      out.app_status = Ipopt::Invalid_Option;
+      return out;
+    }
+  }
+  Ipopt::OptionsList& o = *ctx.app->Options();
   o.SetNumericValue("tol", tol);
   o.SetNumericValue("acceptable_tol", std::max(100.0 * tol, 1e-6));
-  o.SetIntegerValue("acceptable_iter", 3);
-  o.SetStringValue("mu_strategy", "adaptive");
-  o.SetStringValue("hessian_approximation", "exact");
-  // MUMPS reserves mumps_mem_percent extra workspace (default 1000%) at every
-  // factorisation set-up; on these small dense KKT systems the page faults of
-  // that allocation dominated the time of a solve (perf). Ipopt enlarges it
-  // and refactors if MUMPS reports too little.
-  o.SetIntegerValue("mumps_mem_percent", 20);
   const int remaining = std::max(1, ctx.options->max_iterations - ctx.iterations);
   o.SetIntegerValue("max_iter", remaining);
-  if (setup.barrier) o.SetStringValue("hessian_constant", "no");
   setup.deadline = ctx.deadline;
   Ipopt::SmartPtr<LmiNlp> nlp = new LmiNlp(std::move(setup));
-  // "": no options file (an ipopt.opt in the working directory must not
-  // change what the library computes).
-  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
-    out.app_status = Ipopt::Invalid_Option;
-    return out;
+  out.app_status = static_cast<int>(ctx.app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(nlp)));
+  if (Ipopt::IsValid(ctx.app->Statistics())) {
+    out.iterations = ctx.app->Statistics()->IterationCount();
   }
-  out.app_status = static_cast<int>(app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(nlp)));
-  if (Ipopt::IsValid(app->Statistics())) out.iterations = app->Statistics()->IterationCount();
   out.result = nlp->result();
   ctx.iterations += out.iterations;
   ++ctx.calls;
