@@ -93,9 +93,16 @@ def main():
         for n in sizes:
             for N in points:
                 path = os.path.join(tmp, "%s_n%d_N%d.dat-s" % (kind, n, N))
-                p = subprocess.run([a.tool, "--kind", kind, "--n", str(n), "--points", str(N),
-                                    "--seed", str(1000 * n + N), "--export", path],
-                                   capture_output=True, text=True, timeout=a.timeout)
+                try:
+                    p = subprocess.run([a.tool, "--kind", kind, "--n", str(n), "--points", str(N),
+                                        "--seed", str(1000 * n + N), "--export", path],
+                                       capture_output=True, text=True, timeout=a.timeout)
+                except subprocess.TimeoutExpired:
+                    line = "| %s | %d | %d | - | in-process solves over %.0f s: not run |" % (
+                        kind, n, N, a.timeout)
+                    lines.append(line)
+                    print(line, flush=True)
+                    continue
                 if p.returncode != 0:
                     print("tool failed:", p.stderr, file=sys.stderr)
                     return 1

@@ -51,7 +51,9 @@ struct IpoptBackendOptions {
   /// Constraint generation is used when the problem has more sampled LMIs
   /// than this (0: always when there are sampled LMIs; negative: never).
   int constraint_generation_threshold = 64;
-  /// Sampled LMIs added per constraint-generation round (the most violated).
+  /// Sampled LMIs in the first active set (evenly spaced) and added per
+  /// constraint-generation round (the most violated); at least twice the
+  /// size of the largest LMI is used.
   int constraint_generation_batch = 16;
 };
 

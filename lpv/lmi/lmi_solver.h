@@ -42,7 +42,10 @@ struct LmiSolveOptions;
 void CheckSolveOptions(const LmiSolveOptions& options, const std::string& source);
 
 struct LmiSolveOptions {
-  int max_iterations = 500;
+  /// Iterations over the whole solve: the Ipopt backend counts every
+  /// subproblem (phases, barrier steps, constraint-generation rounds; n = 12
+  /// with 100 sampled LMIs took 422), CSDP its interior-point iterations.
+  int max_iterations = 2000;
   double time_limit_seconds = std::numeric_limits<double>::infinity();
   double tolerance = 1e-8;  ///< relative optimality / feasibility tolerance
   bool verbose = false;     ///< solver's own log on stdout

@@ -125,6 +125,8 @@ struct SolveContext {
 /// bound mu * sum m_b, not the centering accuracy, sets the final accuracy.
 constexpr double kCenteringTolerance = 1e-6;
 
+
+
 /// Barrier weight of the next subproblem, from the Ipopt iterations the last
 /// one took (a long-step rule that adapts to the problem). A fixed factor
 /// was measured first on random common-Lyapunov margin problems: with
@@ -447,6 +449,13 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
     (problem.lmis()[static_cast<std::size_t>(b)].role == LmiRole::kSampled ? sampled : required)
         .push_back(b);
   }
+  // LMIs added per round: the option, but at least twice the largest block
+  // (measured at n = 12, N = 100: batches of 16 took 3 rounds, each
+  // re-running the barrier path; the active set ends near 3n-4n LMIs).
+  int batch_size = o_.constraint_generation_batch;
+  for (const ReducedBlock& rb : rp.blocks) {
+    batch_size = std::max(batch_size, 2 * static_cast<int>(rb.constant.rows()));
+  }
   const bool use_cg = o_.constraint_generation_threshold >= 0 &&
                       static_cast<int>(sampled.size()) > o_.constraint_generation_threshold;
   std::vector<int> active = required;
@@ -461,8 +470,8 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
         if (b >= 0 && b < static_cast<int>(in_active.size())) first.push_back(b);
       }
     }
-    // Evenly spaced sampled LMIs, then the most violated at z0.
-    const int batch = o_.constraint_generation_batch;
+    // Evenly spaced sampled LMIs.
+    const int batch = batch_size;
     const int ns = static_cast<int>(sampled.size());
     for (int i = 0; i < std::min(batch, ns); ++i) {
       first.push_back(sampled[static_cast<std::size_t>(
@@ -497,8 +506,7 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
                " active, " + std::to_string(violated.size()) + " violated; ";
     if (violated.empty()) break;
     std::sort(violated.begin(), violated.end());
-    const std::size_t add =
-        std::min(violated.size(), static_cast<std::size_t>(o_.constraint_generation_batch));
+    const std::size_t add = std::min(violated.size(), static_cast<std::size_t>(batch_size));
     for (std::size_t i = 0; i < add; ++i) {
       in_active[static_cast<std::size_t>(violated[i].second)] = 1;
       active.push_back(violated[i].second);
