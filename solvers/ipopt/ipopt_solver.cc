@@ -188,6 +188,13 @@ double MinEigenvalue(const ReducedProblem& rp, int b, const Eigen::VectorXd& z) 
   return eig.eigenvalues()(0);
 }
 
+/// sum of m_b over `blocks` (the barrier's duality-gap bound is mu times it).
+double SumOfBlockSizes(const ReducedProblem& rp, const std::vector<int>& blocks) {
+  double total = 0.0;
+  for (int b : blocks) total += static_cast<double>(rp.blocks[static_cast<std::size_t>(b)].constant.rows());
+  return total;
+}
+
 /// Outcome of solving on one set of blocks.
 struct SubResult {
   SolverStatus status = SolverStatus::kNotSet;
@@ -258,8 +265,7 @@ SubResult IpoptSolver::Phase1(const std::vector<int>& vars, const std::vector<in
   } else {
     // Barrier path: mu from 1 down (NextMu) until the gap bound
     // mu * sum m_b is below tol.
-    double total = 0.0;
-    for (int b : blocks) total += static_cast<double>(rp.blocks[static_cast<std::size_t>(b)].constant.rows());
+    const double total = SumOfBlockSizes(rp, blocks);
     s.barrier = true;
     for (double mu = 1.0;;) {
       s.mu = mu;
@@ -309,8 +315,7 @@ SubResult IpoptSolver::Phase2(const std::vector<int>& vars, const std::vector<in
     r = c.result;
     status = c.app_status;
   } else {
-    double total = 0.0;
-    for (int b : blocks) total += static_cast<double>(rp.blocks[static_cast<std::size_t>(b)].constant.rows());
+    const double total = SumOfBlockSizes(rp, blocks);
     double obj0 = 0.0;
     for (int j : vars) obj0 += rp.cost(j) * z1(j);
     s.barrier = true;
@@ -458,7 +463,7 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
   }
   const bool use_cg = o_.constraint_generation_threshold >= 0 &&
                       static_cast<int>(sampled.size()) > o_.constraint_generation_threshold;
-  std::vector<int> active = required;
+  std::vector<int> active;
   std::vector<char> in_active(problem.lmis().size(), 0);
   for (int b : required) in_active[static_cast<std::size_t>(b)] = 1;
   if (!use_cg) {
@@ -479,7 +484,6 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
     }
     for (int b : first) in_active[static_cast<std::size_t>(b)] = 1;
   }
-  active.clear();
   for (int b = 0; b < static_cast<int>(in_active.size()); ++b) {
     if (in_active[static_cast<std::size_t>(b)]) active.push_back(b);
   }

@@ -16,8 +16,7 @@ bool AllFinite(const Ipopt::Number* v, Ipopt::Index n) {
 }
 
 /// Index of (r, c), r >= c, in a dense lower triangle of order n.
-std::size_t LowerIndex(int r, int c, int n) {
-  (void)n;
+std::size_t LowerIndex(int r, int c) {
   return static_cast<std::size_t>(r) * static_cast<std::size_t>(r + 1) / 2 +
          static_cast<std::size_t>(c);
 }
@@ -33,7 +32,7 @@ LmiNlp::LmiNlp(NlpSetup setup) : s_(std::move(setup)) {
   n_ = static_cast<int>(s_.vars.size()) + (s_.with_t ? 1 : 0);
   const int t_col = s_.with_t ? n_ - 1 : -1;
 
-  std::vector<char> hess_mask(LowerIndex(n_ - 1, n_ - 1, n_) + 1, 0);
+  std::vector<char> hess_mask(LowerIndex(n_ - 1, n_ - 1) + 1, 0);
   for (int b : s_.blocks) {
     const ReducedBlock& rb = rp.blocks[static_cast<std::size_t>(b)];
     std::vector<int> cols;
@@ -57,7 +56,7 @@ LmiNlp::LmiNlp(NlpSetup setup) : s_(std::move(setup)) {
     }
     for (int a : cols) {
       for (int c : cols) {
-        if (a >= c) hess_mask[LowerIndex(a, c, n_)] = 1;
+        if (a >= c) hess_mask[LowerIndex(a, c)] = 1;
       }
     }
     columns_.push_back(std::move(cols));
@@ -66,8 +65,8 @@ LmiNlp::LmiNlp(NlpSetup setup) : s_(std::move(setup)) {
   hess_index_.assign(hess_mask.size(), -1);
   for (int r = 0; r < n_; ++r) {
     for (int c = 0; c <= r; ++c) {
-      if (!hess_mask[LowerIndex(r, c, n_)]) continue;
-      hess_index_[LowerIndex(r, c, n_)] = static_cast<int>(hess_row_.size());
+      if (!hess_mask[LowerIndex(r, c)]) continue;
+      hess_index_[LowerIndex(r, c)] = static_cast<int>(hess_row_.size());
       hess_row_.push_back(r);
       hess_col_.push_back(c);
     }
@@ -313,7 +312,7 @@ bool LmiNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Num
         const int ra = cols[static_cast<std::size_t>(a)];
         const int rc = cols[static_cast<std::size_t>(c)];
         if (ra < rc) continue;
-        values[hess_index_[LowerIndex(ra, rc, n_)]] += H(a, c);
+        values[hess_index_[LowerIndex(ra, rc)]] += H(a, c);
       }
     }
   }
