@@ -51,6 +51,10 @@ nlohmann::json Run(lpv::LmiSolver& solver, const LmiProblem& problem, int t_offs
   nlohmann::json j;
   j["status"] = lpv::SolverStatusName(sol.status);
   j["objective"] = sol.primal_objective;
+  j["dual_objective"] = sol.dual_objective;
+  // Smallest eigenvalue over the LMIs at the returned x (feasibility).
+  j["min_eig"] = sol.x.size() == problem.num_scalars() ? lpv::testing::MinLmiEigenvalue(problem, sol.x)
+                                                       : std::nan("");
   j["seconds"] = sol.seconds;
   j["iterations"] = sol.iterations;
   j["calls"] = sol.subproblems;

@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -125,6 +126,36 @@ struct SolveContext {
 /// bound mu * sum m_b, not the centering accuracy, sets the final accuracy.
 constexpr double kCenteringTolerance = 1e-6;
 
+/// A barrier subproblem is centred enough once the Newton decrement of
+/// f / mu is at most this: the Newton-corrected duals are then positive
+/// semidefinite (decrement < 1), so the duality gap is known exactly, and
+/// the decrement, unlike Ipopt's gradient test, is affine invariant: it does
+/// not stall at the gradient's roundoff floor when cond(G) is large.
+constexpr double kDecrementStop = 0.25;
+
+/// A barrier stage ended well: Ipopt converged, or the centring stop hit.
+bool StageOk(int app_status, const NlpResult& r) {
+  return MapIpoptStatus(app_status) == SolverStatus::kSolved ||
+         (app_status == Ipopt::User_Requested_Stop && r.centred);
+}
+
+/// A barrier stage after a centred one ended without centring (Newton
+/// decrement >= 1 or not computable): Ipopt's steps lost accuracy (the KKT
+/// matrix is the Hessian, whose condition is cond(G)^2). The path stops
+/// there and keeps the previous point, whose gap is known.
+bool Stalled(const CallOutcome& c, const NlpResult& previous) {
+  return std::isfinite(previous.gap) && !(c.result.decrement < 1.0) && !c.result.early_stop &&
+         !c.result.deadline_hit;
+}
+
+/// The barrier path is done: the (exact) duality gap of the corrected duals
+/// is below tol relative, or mu is so small that even the bound mu * sum m_b
+/// is far below it (the gap could not be computed).
+bool PathDone(const NlpResult& r, double mu, double total, double tol, double objective) {
+  const double scale = tol * (1.0 + std::abs(objective));
+  return r.gap <= scale || mu * total < 1e-3 * scale;
+}
+
 
 
 /// Barrier weight of the next subproblem, from the Ipopt iterations the last
@@ -170,12 +201,19 @@ CallOutcome RunIpopt(NlpSetup setup, double tol, SolveContext& ctx) {
   const int remaining = std::max(1, ctx.options->max_iterations - ctx.iterations);
   o.SetIntegerValue("max_iter", remaining);
   setup.deadline = ctx.deadline;
+  const double barrier_mu = setup.mu;
   Ipopt::SmartPtr<LmiNlp> nlp = new LmiNlp(std::move(setup));
   out.app_status = static_cast<int>(ctx.app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(nlp)));
   if (Ipopt::IsValid(ctx.app->Statistics())) {
     out.iterations = ctx.app->Statistics()->IterationCount();
   }
   out.result = nlp->result();
+  if (ctx.options->verbose) {
+    std::printf("lpv ipopt stage: mu %.3e, %d iterations, %s%s, decrement %.3e, gap %.3e, t %.9g\n",
+                barrier_mu, out.iterations, IpoptStatusText(out.app_status),
+                out.result.centred ? " (centred)" : "", out.result.decrement, out.result.gap,
+                out.result.t);
+  }
   ctx.iterations += out.iterations;
   ++ctx.calls;
   return out;
@@ -267,18 +305,29 @@ SubResult IpoptSolver::Phase1(const std::vector<int>& vars, const std::vector<in
     // mu * sum m_b is below tol.
     const double total = SumOfBlockSizes(rp, blocks);
     s.barrier = true;
+    s.decrement_stop = kDecrementStop;
     for (double mu = 1.0;;) {
       s.mu = mu;
       const CallOutcome c = RunIpopt(s, kCenteringTolerance, ctx);
       mu = NextMu(mu, c.iterations);
       status = c.app_status;
       if (!c.result.have_final) break;
+      if (Stalled(c, r)) {
+        status = Ipopt::Search_Direction_Becomes_Too_Small;
+        ctx.log += "barrier path stalled at mu = " + FormatNumber(s.mu) + " (last gap " +
+                   FormatNumber(r.gap) + "); ";
+        break;
+      }
       r = c.result;
       if (r.early_stop || r.deadline_hit) break;
-      if (MapIpoptStatus(status) != SolverStatus::kSolved) break;
+      if (!StageOk(status, r)) break;
+      status = Ipopt::Solve_Succeeded;
       s.z_start = r.z;
       s.t_start = r.t;
-      if (s.mu * total < tol * (1.0 + std::abs(r.t))) break;
+      // max t <= t + gap: once that is negative the corrected duals are
+      // already an infeasibility certificate (verified by lpv/lmi/verdict.h).
+      if (r.t + r.gap < 0.0) break;
+      if (PathDone(r, s.mu, total, tol, r.t)) break;
     }
   }
   sub.z = r.have_final ? r.z : zs;
@@ -319,16 +368,26 @@ SubResult IpoptSolver::Phase2(const std::vector<int>& vars, const std::vector<in
     double obj0 = 0.0;
     for (int j : vars) obj0 += rp.cost(j) * z1(j);
     s.barrier = true;
+    s.decrement_stop = kDecrementStop;
     for (double mu = (1.0 + std::abs(obj0)) / std::max(1.0, total);;) {
       s.mu = mu;
       const CallOutcome c = RunIpopt(s, kCenteringTolerance, ctx);
       mu = NextMu(mu, c.iterations);
       status = c.app_status;
       if (!c.result.have_final) break;
+      if (Stalled(c, r)) {
+        status = Ipopt::Search_Direction_Becomes_Too_Small;
+        ctx.log += "barrier path stalled at mu = " + FormatNumber(s.mu) + " (last gap " +
+                   FormatNumber(r.gap) + "); ";
+        break;
+      }
       r = c.result;
-      if (r.deadline_hit || MapIpoptStatus(status) != SolverStatus::kSolved) break;
+      if (r.deadline_hit || !StageOk(status, r)) break;
+      status = Ipopt::Solve_Succeeded;
       s.z_start = r.z;
-      if (s.mu * total < tol * (1.0 + std::abs(r.objective))) break;
+      double obj = 0.0;
+      for (int j : vars) obj += rp.cost(j) * r.z(j);
+      if (PathDone(r, s.mu, total, tol, obj)) break;
     }
   }
   SubResult sub;

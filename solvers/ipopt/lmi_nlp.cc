@@ -62,6 +62,9 @@ LmiNlp::LmiNlp(NlpSetup setup) : s_(std::move(setup)) {
     columns_.push_back(std::move(cols));
     term_of_col_.push_back(std::move(terms));
   }
+  // Every diagonal entry is declared (the barrier's box terms live there,
+  // and a column in no block of this NLP still has one).
+  for (int c = 0; c < n_; ++c) hess_mask[LowerIndex(c, c)] = 1;
   hess_index_.assign(hess_mask.size(), -1);
   for (int r = 0; r < n_; ++r) {
     for (int c = 0; c <= r; ++c) {
@@ -150,9 +153,11 @@ bool LmiNlp::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_ja
 
 bool LmiNlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u,
                              Ipopt::Index m, Ipopt::Number* g_l, Ipopt::Number* g_u) {
+  // Barrier: the box is in the objective (BarrierBox).
+  const double bound = s_.barrier ? 2e19 : s_.box;
   for (Ipopt::Index i = 0; i < n; ++i) {
-    x_l[i] = -s_.box;
-    x_u[i] = s_.box;
+    x_l[i] = -bound;
+    x_u[i] = bound;
   }
   if (s_.with_t) {
     x_l[n - 1] = -2e19;
@@ -182,12 +187,25 @@ bool LmiNlp::eval_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Num
   if (!Update(x, new_x)) return false;
   double logdet = 0.0;
   for (const BlockFactor& f : factors_) logdet += f.LogDet();
+  if (BarrierBox()) {
+    for (std::size_t i = 0; i < s_.vars.size(); ++i) {
+      const double slack = (s_.box - x[i]) * (s_.box + x[i]);
+      if (!(slack > 0.0)) return false;
+      logdet += std::log(slack);
+    }
+  }
   obj -= s_.mu * logdet;
   return std::isfinite(obj);
 }
 
-bool LmiNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
+bool LmiNlp::eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool new_x,
                          Ipopt::Number* grad) {
+  if (s_.barrier && !Update(x, new_x)) return false;
+  return Gradient(x, grad);
+}
+
+bool LmiNlp::Gradient(const Ipopt::Number* x, Ipopt::Number* grad) const {
+  const int n = n_;
   for (Ipopt::Index i = 0; i < n; ++i) grad[i] = 0.0;
   if (s_.with_t) {
     grad[n - 1] = -1.0;
@@ -195,7 +213,12 @@ bool LmiNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
     for (std::size_t i = 0; i < s_.vars.size(); ++i) grad[i] = s_.reduced->cost(s_.vars[i]);
   }
   if (!s_.barrier) return true;
-  if (!Update(x, new_x)) return false;
+  if (BarrierBox()) {
+    // d(-log(box^2 - z^2))/dz = 2 z / (box^2 - z^2).
+    for (std::size_t i = 0; i < s_.vars.size(); ++i) {
+      grad[i] += s_.mu * 2.0 * x[i] / ((s_.box - x[i]) * (s_.box + x[i]));
+    }
+  }
   for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
     const ReducedBlock& rb = s_.reduced->blocks[static_cast<std::size_t>(s_.blocks[bi])];
     const auto& cols = columns_[bi];
@@ -271,8 +294,94 @@ bool LmiNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Num
     }
     return true;
   }
-  for (Ipopt::Index e = 0; e < nele_hess; ++e) values[e] = 0.0;
   if (!Update(x, new_x)) return false;
+  HessianValues(x, obj_factor, lambda, values);
+  // Overflow (data near the double range) must reach Ipopt as an evaluation
+  // error, not as inf in the KKT matrix (MUMPS 5.5 crashed on that).
+  if (!AllFinite(values, nele_hess)) return false;
+  if (s_.barrier && s_.decrement_stop > 0.0 && obj_factor > 0.0) {
+    // Newton decrement of f / mu at x, for the centring stop in the next
+    // intermediate callback (Ipopt evaluates the Hessian at the current
+    // iterate after the callback, so the stop lags one iteration and the
+    // returned point is one step further).
+    Eigen::VectorXd g(n_);
+    std::vector<double> h(values, values + nele_hess);
+    for (double& v : h) v /= obj_factor;
+    Eigen::VectorXd step;
+    if (Gradient(x, g.data()) && (CholeskyStep(g, h, &step) || QrStep(x, g, &step))) {
+      last_decrement_ = std::sqrt(std::max(0.0, -g.dot(step)) / s_.mu);
+    } else {
+      last_decrement_ = std::numeric_limits<double>::infinity();
+    }
+  }
+  return true;
+}
+
+bool LmiNlp::CholeskyStep(const Eigen::VectorXd& grad, const std::vector<double>& hess,
+                        Eigen::VectorXd* step) {
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(hess.size());
+  for (std::size_t e = 0; e < hess.size(); ++e) trip.emplace_back(hess_row_[e], hess_col_[e], hess[e]);
+  Eigen::SparseMatrix<double> H(n_, n_);
+  H.setFromTriplets(trip.begin(), trip.end());
+  if (!newton_pattern_) {
+    newton_llt_.analyzePattern(H);
+    newton_pattern_ = true;
+  }
+  newton_llt_.factorize(H);
+  if (newton_llt_.info() != Eigen::Success) return false;
+  *step = -newton_llt_.solve(grad);
+  return newton_llt_.info() == Eigen::Success && step->allFinite();
+}
+
+bool LmiNlp::QrStep(const Ipopt::Number* x, const Eigen::VectorXd& grad, Eigen::VectorXd* step) const {
+  // Rows: vec(W_k) of every block, then the box's two rows per variable
+  // (whitened coefficients -1/(box - z) and 1/(box + z)).
+  Eigen::Index rows = 0;
+  for (const BlockFactor& f : factors_) rows += f.pivots().size() * f.pivots().size();
+  if (BarrierBox()) rows += 2 * static_cast<Eigen::Index>(s_.vars.size());
+  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(rows, n_);
+  Eigen::Index r0 = 0;
+  for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
+    const std::vector<Eigen::MatrixXd> W = WhitenedTerms(static_cast<int>(bi));
+    const Eigen::Index m2 = factors_[bi].pivots().size() * factors_[bi].pivots().size();
+    for (std::size_t i = 0; i < W.size(); ++i) {
+      V.block(r0, columns_[bi][i], m2, 1) += Eigen::Map<const Eigen::VectorXd>(W[i].data(), m2);
+    }
+    r0 += m2;
+  }
+  if (BarrierBox()) {
+    for (std::size_t i = 0; i < s_.vars.size(); ++i) {
+      V(r0++, static_cast<Eigen::Index>(i)) = -1.0 / (s_.box - x[i]);
+      V(r0++, static_cast<Eigen::Index>(i)) = 1.0 / (s_.box + x[i]);
+    }
+  }
+  if (rows < n_) return false;
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(V);
+  const auto R = qr.matrixQR().topRows(n_).triangularView<Eigen::Upper>();
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    if (qr.matrixQR()(i, i) == 0.0) return false;
+  }
+  // H / mu = R'R: step = -(R'R)^{-1} grad / mu.
+  Eigen::VectorXd u = -grad / s_.mu;
+  R.transpose().solveInPlace(u);
+  R.solveInPlace(u);
+  *step = u;
+  return step->allFinite();
+}
+
+void LmiNlp::HessianValues(const Ipopt::Number* x, double obj_factor,
+                           const Ipopt::Number* lambda, Ipopt::Number* values) const {
+  for (std::size_t e = 0; e < hess_row_.size(); ++e) values[e] = 0.0;
+  if (BarrierBox() && obj_factor != 0.0) {
+    // d^2(-log(box^2 - z^2))/dz^2 = 1/(box - z)^2 + 1/(box + z)^2.
+    for (std::size_t i = 0; i < s_.vars.size(); ++i) {
+      const double a = s_.box - x[i];
+      const double b = s_.box + x[i];
+      const int c = static_cast<int>(i);
+      values[hess_index_[LowerIndex(c, c)]] += obj_factor * s_.mu * (1.0 / (a * a) + 1.0 / (b * b));
+    }
+  }
   for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
     const std::vector<Eigen::MatrixXd> W = WhitenedTerms(static_cast<int>(bi));
     const int nc = static_cast<int>(W.size());
@@ -316,9 +425,6 @@ bool LmiNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Num
       }
     }
   }
-  // Overflow (data near the double range) must reach Ipopt as an evaluation
-  // error, not as inf in the KKT matrix (MUMPS 5.5 crashed on that).
-  return AllFinite(values, nele_hess);
 }
 
 void LmiNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n,
@@ -339,6 +445,10 @@ void LmiNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n,
     const Eigen::Index size = rp.blocks[b].constant.rows();
     result_.duals[b] = Eigen::MatrixXd::Zero(size, size);
   }
+  if (s_.barrier) {
+    BarrierDuals(xs);
+    return;
+  }
   // Multipliers at the returned point (refactor: x may be a trial point).
   for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
     // At an optimum the active blocks are singular to roundoff (or by
@@ -354,21 +464,63 @@ void LmiNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n,
     }
     if (!factored) continue;
     const Eigen::MatrixXd& Ci = f.inverse_factor();
+    // Z = sum_j (-lambda_j) grad_G D_j = C^{-T} diag(-lambda_j D_j) C^{-1}
+    // (Ipopt's Lagrangian is f + lambda'g: lambda <= 0 for g >= 0).
+    Eigen::VectorXd w(f.pivots().size());
+    for (Eigen::Index j = 0; j < w.size(); ++j) {
+      w(j) = -lambda[row_offset_[bi] + j] * f.pivots()(j);
+    }
+    const Eigen::MatrixXd Z = Ci.transpose() * w.asDiagonal() * Ci;
+    result_.duals[static_cast<std::size_t>(s_.blocks[bi])] = 0.5 * (Z + Z.transpose());
+  }
+}
+
+void LmiNlp::BarrierDuals(const Ipopt::Number* xs) {
+  // The barrier's iterates are strictly inside, so every block factors.
+  if (!Update(xs, true)) return;
+  Eigen::VectorXd g(n_);
+  Eigen::VectorXd step;
+  bool have_step = Gradient(xs, g.data());
+  if (have_step) have_step = QrStep(xs, g, &step);
+  if (have_step) result_.decrement = std::sqrt(std::max(0.0, -g.dot(step)) / s_.mu);
+  const ReducedProblem& rp = *s_.reduced;
+  double gap = 0.0;
+  for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
+    const Eigen::MatrixXd& Ci = factors_[bi].inverse_factor();
+    const Eigen::MatrixXd Ginv = Ci.transpose() * Ci;
     Eigen::MatrixXd Z;
-    if (s_.barrier) {
-      // Z = mu G^{-1} (the barrier's dual estimate).
-      Z = s_.mu * (Ci.transpose() * Ci);
+    if (!have_step) {
+      Z = s_.mu * Ginv;  // the central-path estimate
     } else {
-      // Z = sum_j (-lambda_j) grad_G D_j = C^{-T} diag(-lambda_j D_j) C^{-1}
-      // (Ipopt's Lagrangian is f + lambda'g: lambda <= 0 for g >= 0).
-      Eigen::VectorXd w(f.pivots().size());
-      for (Eigen::Index j = 0; j < w.size(); ++j) {
-        w(j) = -lambda[row_offset_[bi] + j] * f.pivots()(j);
+      // dG = sum_k step_k G_k (t: -I); Z = mu (G^{-1} - G^{-1} dG G^{-1}),
+      // <G, Z> = mu (m - tr(G^{-1} dG)).
+      const ReducedBlock& rb = rp.blocks[static_cast<std::size_t>(s_.blocks[bi])];
+      const auto& cols = columns_[bi];
+      const auto& terms = term_of_col_[bi];
+      Eigen::MatrixXd dG = Eigen::MatrixXd::Zero(Ginv.rows(), Ginv.cols());
+      for (std::size_t i = 0; i < cols.size(); ++i) {
+        const double v = step(cols[i]);
+        if (terms[i] < 0) {
+          dG.diagonal().array() -= v;
+        } else {
+          dG += v * rb.terms[static_cast<std::size_t>(terms[i])];
+        }
       }
-      Z = Ci.transpose() * w.asDiagonal() * Ci;
+      const Eigen::MatrixXd GdG = Ginv * dG;
+      Z = s_.mu * (Ginv - GdG * Ginv);
+      gap += s_.mu * (static_cast<double>(Ginv.rows()) - GdG.trace());
     }
     result_.duals[static_cast<std::size_t>(s_.blocks[bi])] = 0.5 * (Z + Z.transpose());
   }
+  if (!have_step) return;
+  if (BarrierBox()) {
+    // Slacks box - z and box + z: <s, u> = mu (1 - ds / s).
+    for (std::size_t i = 0; i < s_.vars.size(); ++i) {
+      gap += s_.mu * (2.0 + step(static_cast<Eigen::Index>(i)) / (s_.box - xs[i]) -
+                      step(static_cast<Eigen::Index>(i)) / (s_.box + xs[i]));
+    }
+  }
+  if (result_.decrement < 1.0 && std::isfinite(gap)) result_.gap = gap;
 }
 
 bool LmiNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number,
@@ -381,6 +533,10 @@ bool LmiNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Nu
   }
   if (s_.with_t && best_t_ >= s_.stop_t) {
     result_.early_stop = true;
+    return false;
+  }
+  if (s_.barrier && s_.decrement_stop > 0.0 && last_decrement_ <= s_.decrement_stop) {
+    result_.centred = true;
     return false;
   }
   return true;

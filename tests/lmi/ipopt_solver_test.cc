@@ -199,11 +199,40 @@ TEST(IpoptSolverTest, RandomMarginProblemsAgreeWithCsdp) {
             << "n " << n << " N " << N << " shift " << shift << ": " << ip.raw_status;
         // The point returned is feasible to the solve tolerance.
         EXPECT_GT(MinLmiEigenvalue(mp->problem, ip.x), -1e-7);
+        // The Newton-corrected duals are positive semidefinite and their
+        // dual value closes the gap to the solve tolerance (1e-8 relative,
+        // checked at 1e-6 as the optima above).
+        ASSERT_EQ(ip.lmi_duals.size(), mp->problem.lmis().size());
+        for (const MatrixXd& Z : ip.lmi_duals) {
+          EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatrixXd>(Z).eigenvalues()(0),
+                    -1e-12 * std::max(1.0, Z.norm()));
+        }
+        EXPECT_NEAR(ip.dual_objective, ip.primal_objective, 1e-6 * scale);
         ++compared;
       }
     }
   }
   EXPECT_EQ(compared, 18);
+}
+
+// n = 16, two vertices (5 LMIs of size 16, 137 scalars): below mu ~ 1e-8 the
+// barrier's Hessian (condition cond(G)^2) defeated Ipopt's Newton steps and
+// the solve ran into the iteration limit; with the Newton-decrement centring
+// test it converges. CSDP reaches the same optimum only to ~3e-7 here
+// (its own primal and dual values differ by that; its primal point is
+// infeasible by 1.6e-7), so the comparison is at 1e-6 relative.
+TEST(IpoptSolverTest, SixteenStatesTwoVerticesConverges) {
+  const auto mp =
+      MakeMarginProblem(RandomPolytope(16, 2, 0.5, 0.3, 16002), 100.0, LmiRole::kSampled);
+  const LmiSolution ip = MakeIpoptSolver()->Solve(mp->problem, {});
+  const LmiSolution cs = MakeCsdpSolver()->Solve(mp->problem, {});
+  ASSERT_EQ(ip.status, SolverStatus::kSolved) << ip.raw_status;
+  ASSERT_EQ(cs.status, SolverStatus::kSolved) << cs.raw_status;
+  const double scale = 1.0 + std::abs(cs.primal_objective);
+  EXPECT_NEAR(ip.primal_objective, cs.primal_objective, 1e-6 * scale);
+  EXPECT_NEAR(ip.dual_objective, ip.primal_objective, 1e-6 * scale);
+  EXPECT_GT(MinLmiEigenvalue(mp->problem, ip.x), 0.0);
+  EXPECT_LT(ip.iterations, 300);
 }
 
 // Constraint generation gives the one-shot optimum with fewer LMIs active.
