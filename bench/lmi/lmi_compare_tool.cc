@@ -47,7 +47,9 @@ std::string Verdict(const LmiProblem& problem, const LmiSolution& sol, int t_off
 }
 
 nlohmann::json Run(lpv::LmiSolver& solver, const LmiProblem& problem, int t_offset) {
-  const LmiSolution sol = solver.Solve(problem, {});
+  lpv::LmiSolveOptions options;
+  options.verbose = std::getenv("LPV_LMI_VERBOSE") != nullptr;  // solver logs on stdout
+  const LmiSolution sol = solver.Solve(problem, options);
   nlohmann::json j;
   j["status"] = lpv::SolverStatusName(sol.status);
   j["objective"] = sol.primal_objective;
@@ -61,6 +63,7 @@ nlohmann::json Run(lpv::LmiSolver& solver, const LmiProblem& problem, int t_offs
   j["active"] = sol.active_lmis.empty() ? static_cast<int>(problem.lmis().size())
                                         : static_cast<int>(sol.active_lmis.size());
   j["verdict"] = Verdict(problem, sol, t_offset);
+  j["log"] = sol.raw_status;
   return j;
 }
 

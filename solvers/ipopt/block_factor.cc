@@ -19,8 +19,6 @@ bool BlockFactor::Factor(const Eigen::MatrixXd& G) {
   return cinv_.allFinite();
 }
 
-double BlockFactor::LogDet() const { return pivots_.array().log().sum(); }
-
 Eigen::VectorXd BlockFactor::WhitenedDiagonal(const Eigen::SparseMatrix<double>& H) const {
   const Eigen::Index m = cinv_.rows();
   Eigen::VectorXd d = Eigen::VectorXd::Zero(m);

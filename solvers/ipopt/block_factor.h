@@ -1,14 +1,12 @@
-// Per-LMI-block derivative machinery shared by the Ipopt formulations.
+// Per-LMI-block derivative machinery of the pivot formulation (lmi_nlp.h).
 //
 // For a symmetric positive definite block G (size m) with Cholesky factor
 // G = C C', the pivots of G = L D L' (L unit lower) are D_j = C_jj^2, and for
 // a coefficient matrix G_k of the block the "whitened" coefficient is
 //   W_k = C^{-1} G_k C^{-T}.
-// Everything both formulations need is a contraction of the W_k:
+// Everything the pivot formulation needs is a contraction of the W_k:
 //   d D_j / d z_k        = D_j W_k(j, j)
 //   d^2 D_j[k, l]        = -2 D_j sum_{i<j} W_k(i, j) W_l(i, j)
-//   d log det G / d z_k  = tr W_k
-//   d^2 (-log det G)[k,l] = <W_k, W_l>_F
 // (derivations in NOTES.md). Internal to solvers/ipopt.
 #ifndef LPV_SOLVERS_IPOPT_BLOCK_FACTOR_H_
 #define LPV_SOLVERS_IPOPT_BLOCK_FACTOR_H_
@@ -27,7 +25,6 @@ class BlockFactor {
   bool Factor(const Eigen::MatrixXd& G);
   /// D_j (m entries).
   const Eigen::VectorXd& pivots() const { return pivots_; }
-  double LogDet() const;
   /// C^{-1} (m x m, lower triangular).
   const Eigen::MatrixXd& inverse_factor() const { return cinv_; }
   /// diag(W) for a symmetric coefficient H (sparse), O(nnz(H) m).

@@ -21,6 +21,7 @@
 #include "lpv/core/error.h"
 #include "lpv/lmi/reduced_problem.h"
 #include "solvers/ipopt/lmi_nlp.h"
+#include "solvers/ipopt/scaled_stage.h"
 
 namespace lpv {
 namespace {
@@ -28,6 +29,12 @@ namespace {
 using ipopt_internal::LmiNlp;
 using ipopt_internal::NlpResult;
 using ipopt_internal::NlpSetup;
+using ipopt_internal::BarrierPoint;
+using ipopt_internal::PathShape;
+using ipopt_internal::ScaledStage;
+using ipopt_internal::StageNlp;
+using ipopt_internal::StageResult;
+using ipopt_internal::StageSetup;
 using Clock = std::chrono::steady_clock;
 
 /// Ipopt 3.11 with MUMPS keeps global state: one solve at a time per process.
@@ -134,7 +141,7 @@ constexpr double kCenteringTolerance = 1e-6;
 constexpr double kDecrementStop = 0.25;
 
 /// A barrier stage ended well: Ipopt converged, or the centring stop hit.
-bool StageOk(int app_status, const NlpResult& r) {
+bool StageOk(int app_status, const StageResult& r) {
   return MapIpoptStatus(app_status) == SolverStatus::kSolved ||
          (app_status == Ipopt::User_Requested_Stop && r.centred);
 }
@@ -143,15 +150,14 @@ bool StageOk(int app_status, const NlpResult& r) {
 /// decrement >= 1 or not computable): Ipopt's steps lost accuracy (the KKT
 /// matrix is the Hessian, whose condition is cond(G)^2). The path stops
 /// there and keeps the previous point, whose gap is known.
-bool Stalled(const CallOutcome& c, const NlpResult& previous) {
-  return std::isfinite(previous.gap) && !(c.result.decrement < 1.0) && !c.result.early_stop &&
-         !c.result.deadline_hit;
+bool Stalled(const StageResult& r, const StageResult& previous) {
+  return std::isfinite(previous.gap) && !(r.decrement < 1.0) && !r.early_stop && !r.deadline_hit;
 }
 
 /// The barrier path is done: the (exact) duality gap of the corrected duals
 /// is below tol relative, or mu is so small that even the bound mu * sum m_b
 /// is far below it (the gap could not be computed).
-bool PathDone(const NlpResult& r, double mu, double total, double tol, double objective) {
+bool PathDone(const StageResult& r, double mu, double total, double tol, double objective) {
   const double scale = tol * (1.0 + std::abs(objective));
   return r.gap <= scale || mu * total < 1e-3 * scale;
 }
@@ -172,8 +178,25 @@ double NextMu(double mu, int stage_iterations) {
   return 0.3 * mu;
 }
 
-CallOutcome RunIpopt(NlpSetup setup, double tol, SolveContext& ctx) {
-  CallOutcome out;
+/// Predictor after a centred stage (mu_prev): the central path's tangent in
+/// the stage's scaled coordinates is dw/dmu = c / mu^2, so going to
+/// (1 - a) mu_prev moves by a d, d = -c / mu_prev; a is 0.95 of the way to
+/// the boundary (at most 0.99) and the next mu is mu_prev (1 - a)^3, at
+/// least 1e-3 mu_prev (Mehrotra's cube). Measured on nine common/rate cases
+/// (n = 4..16): 688 -> 574 Ipopt iterations; common n = 12, N = 100: 461 ->
+/// 295; against NextMu alone. Returns the start w and sets *mu.
+Eigen::VectorXd Predict(const ScaledStage& stage, double mu_prev, double* mu) {
+  const Eigen::VectorXd d = -stage.setup().cost / mu_prev;
+  const double a = std::min(0.99, 0.95 * stage.MaxStep(d));
+  *mu = mu_prev * std::max(std::pow(1.0 - a, 3.0), 1e-3);
+  return a * d;
+}
+
+/// Runs Ipopt on `nlp` with tolerance tol within the solve's iteration
+/// budget; the Ipopt status, and the iterations in *iterations.
+int OptimizeTnlp(const Ipopt::SmartPtr<Ipopt::TNLP>& nlp, double tol, SolveContext& ctx,
+                 int* iterations) {
+  *iterations = 0;
   if (Ipopt::IsNull(ctx.app)) {
     ctx.app = IpoptApplicationFactory();
     Ipopt::OptionsList& o = *ctx.app->Options();
@@ -191,8 +214,7 @@ CallOutcome RunIpopt(NlpSetup setup, double tol, SolveContext& ctx) {
     // change what the library computes).
     if (ctx.app->Initialize("") != Ipopt::Solve_Succeeded) {
       ctx.app = nullptr;
-      out.app_status = Ipopt::Invalid_Option;
-      return out;
+      return Ipopt::Invalid_Option;
     }
   }
   Ipopt::OptionsList& o = *ctx.app->Options();
@@ -200,22 +222,21 @@ CallOutcome RunIpopt(NlpSetup setup, double tol, SolveContext& ctx) {
   o.SetNumericValue("acceptable_tol", std::max(100.0 * tol, 1e-6));
   const int remaining = std::max(1, ctx.options->max_iterations - ctx.iterations);
   o.SetIntegerValue("max_iter", remaining);
-  setup.deadline = ctx.deadline;
-  const double barrier_mu = setup.mu;
-  Ipopt::SmartPtr<LmiNlp> nlp = new LmiNlp(std::move(setup));
-  out.app_status = static_cast<int>(ctx.app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(nlp)));
+  const int status = static_cast<int>(ctx.app->OptimizeTNLP(nlp));
   if (Ipopt::IsValid(ctx.app->Statistics())) {
-    out.iterations = ctx.app->Statistics()->IterationCount();
+    *iterations = ctx.app->Statistics()->IterationCount();
   }
-  out.result = nlp->result();
-  if (ctx.options->verbose) {
-    std::printf("lpv ipopt stage: mu %.3e, %d iterations, %s%s, decrement %.3e, gap %.3e, t %.9g\n",
-                barrier_mu, out.iterations, IpoptStatusText(out.app_status),
-                out.result.centred ? " (centred)" : "", out.result.decrement, out.result.gap,
-                out.result.t);
-  }
-  ctx.iterations += out.iterations;
+  ctx.iterations += *iterations;
   ++ctx.calls;
+  return status;
+}
+
+CallOutcome RunIpopt(NlpSetup setup, double tol, SolveContext& ctx) {
+  CallOutcome out;
+  setup.deadline = ctx.deadline;
+  Ipopt::SmartPtr<LmiNlp> nlp = new LmiNlp(std::move(setup));
+  out.app_status = OptimizeTnlp(Ipopt::SmartPtr<Ipopt::TNLP>(nlp), tol, ctx, &out.iterations);
+  out.result = nlp->result();
   return out;
 }
 
@@ -241,6 +262,131 @@ struct SubResult {
   double objective = std::numeric_limits<double>::quiet_NaN();
   bool phase1_infeasible = false;
 };
+
+/// Where a barrier path ended.
+struct PathEnd {
+  BarrierPoint point;     ///< the last accepted point (the start if none)
+  StageResult last;       ///< the last accepted stage's result
+  int status = Ipopt::Internal_Error;  ///< Solve_Succeeded when converged
+  bool accepted = false;  ///< some stage was accepted
+};
+
+/// The barrier path over `shape` from `start`: stages in coordinates scaled
+/// at each stage's base point (scaled_stage.h), mu from mu0 down by NextMu,
+/// until the duality gap is below tol (PathDone), phase 1 stops early
+/// (t >= stop_t, or t + gap < 0), the path stalls, Ipopt fails, or the
+/// deadline passes.
+PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu0,
+                    double stop_t, SolveContext& ctx) {
+  const ReducedProblem& rp = *shape.reduced;
+  const double tol = ctx.options->tolerance;
+  const double total = SumOfBlockSizes(rp, shape.blocks);
+  const Eigen::Index nu = start.u.size();
+  PathEnd end;
+  end.point = start;
+  double mu_prev = 0.0;  // mu of the last centred stage (0: none)
+  for (double mu = mu0;;) {
+    ScaledStage stage;
+    if (!stage.Build(shape, end.point)) {
+      end.status = Ipopt::Error_In_Step_Computation;
+      ctx.log += "scaled stage not built at mu = " + FormatNumber(mu) + "; ";
+      break;
+    }
+    const Eigen::VectorXd w0 =
+        mu_prev > 0.0 ? Predict(stage, mu_prev, &mu) : Eigen::VectorXd::Zero(nu);
+    stage.ScaleCost(1.0 / mu);
+    StageSetup setup = stage.setup();
+    setup.w_start = w0;
+    setup.decrement_stop = kDecrementStop;
+    setup.deadline = ctx.deadline;
+    if (shape.with_t) {
+      // t = t_k + e_t' R^{-1} w: the last row of R^{-1}, R^{-T} e_t.
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(nu);
+      e(nu - 1) = 1.0;
+      setup.t_direction = stage.StepTranspose(e);
+      setup.t_offset = end.point.u(nu - 1);
+      setup.stop_t = stop_t;
+    }
+    Ipopt::SmartPtr<StageNlp> nlp = new StageNlp(std::move(setup));
+    int iterations = 0;
+    const int app_status = OptimizeTnlp(Ipopt::SmartPtr<Ipopt::TNLP>(nlp), kCenteringTolerance,
+                                        ctx, &iterations);
+    const double mu_next = NextMu(mu, iterations);
+    StageResult r = nlp->result();
+    end.status = app_status;
+    if (!r.have_final) break;
+    // Back to the units of c'w - mu log det.
+    r.gap *= mu;
+    for (Eigen::MatrixXd& Z : r.Z) Z *= mu;
+    r.zs *= mu;
+    if (ctx.options->verbose) {
+      std::printf("lpv ipopt stage: mu %.3e, %d iterations, %s%s, decrement %.3e, gap %.3e\n", mu,
+                  iterations, IpoptStatusText(app_status), r.centred ? " (centred)" : "",
+                  r.decrement, r.gap);
+    }
+    if (end.accepted && Stalled(r, end.last)) {
+      end.status = Ipopt::Search_Direction_Becomes_Too_Small;
+      ctx.log += "barrier path stalled at mu = " + FormatNumber(mu) + " (last gap " +
+                 FormatNumber(end.last.gap) + "); ";
+      break;
+    }
+    end.point = stage.Advance(end.point, r.w, r.Z, r.zs);
+    end.last = r;
+    end.accepted = true;
+    if (r.early_stop || r.deadline_hit || !StageOk(app_status, r)) break;
+    end.status = Ipopt::Solve_Succeeded;
+    mu_prev = mu;
+    double objective = shape.cost.dot(end.point.u);
+    if (shape.with_t) {
+      // max t <= t + gap: once that is negative the corrected duals are
+      // already an infeasibility certificate (verified by lpv/lmi/verdict.h).
+      if (end.point.u(nu - 1) + r.gap < 0.0) break;
+      objective = end.point.u(nu - 1);
+    }
+    if (PathDone(r, mu, total, tol, objective)) break;
+    mu = mu_next;
+  }
+  return end;
+}
+
+/// The start of a barrier path: u = (z_vars, t), G_b(z) - t I.
+BarrierPoint StartPoint(const PathShape& shape, const Eigen::VectorXd& z, double t) {
+  BarrierPoint p;
+  const Eigen::Index nv = static_cast<Eigen::Index>(shape.vars.size());
+  p.u.resize(nv + (shape.with_t ? 1 : 0));
+  for (Eigen::Index i = 0; i < nv; ++i) p.u(i) = z(shape.vars[static_cast<std::size_t>(i)]);
+  if (shape.with_t) p.u(nv) = t;
+  for (int b : shape.blocks) {
+    Eigen::MatrixXd G = shape.reduced->BlockValue(b, z);
+    if (shape.with_t) G.diagonal().array() -= t;
+    p.G.push_back(std::move(G));
+  }
+  return p;
+}
+
+/// The path's end as reduced z, duals in problem order, t.
+void PathResultInto(const PathShape& shape, const PathEnd& end, const Eigen::VectorXd& z_start,
+                    NlpResult* r) {
+  *r = NlpResult();
+  r->have_final = true;
+  r->early_stop = end.last.early_stop;
+  r->deadline_hit = end.last.deadline_hit;
+  r->z = z_start;
+  const Eigen::Index nv = static_cast<Eigen::Index>(shape.vars.size());
+  for (Eigen::Index i = 0; i < nv; ++i) r->z(shape.vars[static_cast<std::size_t>(i)]) = end.point.u(i);
+  r->t = shape.with_t ? end.point.u(nv) : 0.0;
+  const ReducedProblem& rp = *shape.reduced;
+  r->duals.assign(rp.blocks.size(), Eigen::MatrixXd());
+  for (std::size_t b = 0; b < rp.blocks.size(); ++b) {
+    const Eigen::Index m = rp.blocks[b].constant.rows();
+    r->duals[b] = Eigen::MatrixXd::Zero(m, m);
+  }
+  if (end.point.Z.size() == shape.blocks.size()) {
+    for (std::size_t bi = 0; bi < shape.blocks.size(); ++bi) {
+      r->duals[static_cast<std::size_t>(shape.blocks[bi])] = end.point.Z[bi];
+    }
+  }
+}
 
 class IpoptSolver final : public LmiSolver {
  public:
@@ -296,39 +442,22 @@ SubResult IpoptSolver::Phase1(const std::vector<int>& vars, const std::vector<in
   NlpResult r;
   int status = Ipopt::Internal_Error;
   if (o_.formulation == IpoptFormulation::kPivots) {
-    s.barrier = false;
     const CallOutcome c = RunIpopt(s, tol, ctx);
     r = c.result;
     status = c.app_status;
   } else {
-    // Barrier path: mu from 1 down (NextMu) until the gap bound
-    // mu * sum m_b is below tol.
-    const double total = SumOfBlockSizes(rp, blocks);
-    s.barrier = true;
-    s.decrement_stop = kDecrementStop;
-    for (double mu = 1.0;;) {
-      s.mu = mu;
-      const CallOutcome c = RunIpopt(s, kCenteringTolerance, ctx);
-      mu = NextMu(mu, c.iterations);
-      status = c.app_status;
-      if (!c.result.have_final) break;
-      if (Stalled(c, r)) {
-        status = Ipopt::Search_Direction_Becomes_Too_Small;
-        ctx.log += "barrier path stalled at mu = " + FormatNumber(s.mu) + " (last gap " +
-                   FormatNumber(r.gap) + "); ";
-        break;
-      }
-      r = c.result;
-      if (r.early_stop || r.deadline_hit) break;
-      if (!StageOk(status, r)) break;
-      status = Ipopt::Solve_Succeeded;
-      s.z_start = r.z;
-      s.t_start = r.t;
-      // max t <= t + gap: once that is negative the corrected duals are
-      // already an infeasibility certificate (verified by lpv/lmi/verdict.h).
-      if (r.t + r.gap < 0.0) break;
-      if (PathDone(r, s.mu, total, tol, r.t)) break;
-    }
+    // Barrier path from mu = 1 (BarrierPath).
+    PathShape shape;
+    shape.reduced = &rp;
+    shape.vars = vars;
+    shape.blocks = blocks;
+    shape.with_t = true;
+    shape.box = o_.variable_bound;
+    shape.cost = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(vars.size()) + 1);
+    shape.cost(shape.cost.size() - 1) = -1.0;
+    const PathEnd end = BarrierPath(shape, StartPoint(shape, zs, s.t_start), 1.0, stop_t, ctx);
+    status = end.status;
+    if (end.accepted) PathResultInto(shape, end, zs, &r);
   }
   sub.z = r.have_final ? r.z : zs;
   sub.duals = r.duals;
@@ -367,28 +496,27 @@ SubResult IpoptSolver::Phase2(const std::vector<int>& vars, const std::vector<in
     const double total = SumOfBlockSizes(rp, blocks);
     double obj0 = 0.0;
     for (int j : vars) obj0 += rp.cost(j) * z1(j);
-    s.barrier = true;
-    s.decrement_stop = kDecrementStop;
-    for (double mu = (1.0 + std::abs(obj0)) / std::max(1.0, total);;) {
-      s.mu = mu;
-      const CallOutcome c = RunIpopt(s, kCenteringTolerance, ctx);
-      mu = NextMu(mu, c.iterations);
-      status = c.app_status;
-      if (!c.result.have_final) break;
-      if (Stalled(c, r)) {
-        status = Ipopt::Search_Direction_Becomes_Too_Small;
-        ctx.log += "barrier path stalled at mu = " + FormatNumber(s.mu) + " (last gap " +
-                   FormatNumber(r.gap) + "); ";
-        break;
-      }
-      r = c.result;
-      if (r.deadline_hit || !StageOk(status, r)) break;
-      status = Ipopt::Solve_Succeeded;
-      s.z_start = r.z;
-      double obj = 0.0;
-      for (int j : vars) obj += rp.cost(j) * r.z(j);
-      if (PathDone(r, s.mu, total, tol, obj)) break;
+    PathShape shape;
+    shape.reduced = &rp;
+    shape.blocks = blocks;
+    // A scalar in none of these blocks (constraint generation: its LMIs are
+    // all inactive) has a flat barrier: with no cost it keeps its value;
+    // with a cost it stays in and makes the stage fail (unbounded here).
+    std::vector<char> in_block(static_cast<std::size_t>(rp.num_reduced), 0);
+    for (int b : blocks) {
+      for (int j : rp.blocks[static_cast<std::size_t>(b)].vars) in_block[static_cast<std::size_t>(j)] = 1;
     }
+    for (int j : vars) {
+      if (in_block[static_cast<std::size_t>(j)] || rp.cost(j) != 0.0) shape.vars.push_back(j);
+    }
+    shape.cost.resize(static_cast<Eigen::Index>(shape.vars.size()));
+    for (std::size_t i = 0; i < shape.vars.size(); ++i) {
+      shape.cost(static_cast<Eigen::Index>(i)) = rp.cost(shape.vars[i]);
+    }
+    const PathEnd end = BarrierPath(shape, StartPoint(shape, z1, 0.0),
+                                    (1.0 + std::abs(obj0)) / std::max(1.0, total), 2e19, ctx);
+    status = end.status;
+    if (end.accepted) PathResultInto(shape, end, z1, &r);
   }
   SubResult sub;
   sub.z = r.have_final ? r.z : z1;

@@ -50,10 +50,8 @@ LmiNlp::LmiNlp(NlpSetup setup) : s_(std::move(setup)) {
     const int size = static_cast<int>(rb.constant.rows());
     row_offset_.push_back(m_);
     jac_offset_.push_back(nnz_jac_);
-    if (!s_.barrier) {
-      m_ += size;
-      nnz_jac_ += size * static_cast<int>(cols.size());
-    }
+    m_ += size;
+    nnz_jac_ += size * static_cast<int>(cols.size());
     for (int a : cols) {
       for (int c : cols) {
         if (a >= c) hess_mask[LowerIndex(a, c)] = 1;
@@ -62,9 +60,6 @@ LmiNlp::LmiNlp(NlpSetup setup) : s_(std::move(setup)) {
     columns_.push_back(std::move(cols));
     term_of_col_.push_back(std::move(terms));
   }
-  // Every diagonal entry is declared (the barrier's box terms live there,
-  // and a column in no block of this NLP still has one).
-  for (int c = 0; c < n_; ++c) hess_mask[LowerIndex(c, c)] = 1;
   hess_index_.assign(hess_mask.size(), -1);
   for (int r = 0; r < n_; ++r) {
     for (int c = 0; c <= r; ++c) {
@@ -153,11 +148,9 @@ bool LmiNlp::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_ja
 
 bool LmiNlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u,
                              Ipopt::Index m, Ipopt::Number* g_l, Ipopt::Number* g_u) {
-  // Barrier: the box is in the objective (BarrierBox).
-  const double bound = s_.barrier ? 2e19 : s_.box;
   for (Ipopt::Index i = 0; i < n; ++i) {
-    x_l[i] = -bound;
-    x_u[i] = bound;
+    x_l[i] = -s_.box;
+    x_u[i] = s_.box;
   }
   if (s_.with_t) {
     x_l[n - 1] = -2e19;
@@ -181,57 +174,19 @@ bool LmiNlp::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, b
   return true;
 }
 
-bool LmiNlp::eval_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj) {
+bool LmiNlp::eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& obj) {
   obj = LinearObjective(x);
-  if (!s_.barrier) return std::isfinite(obj);
-  if (!Update(x, new_x)) return false;
-  double logdet = 0.0;
-  for (const BlockFactor& f : factors_) logdet += f.LogDet();
-  if (BarrierBox()) {
-    for (std::size_t i = 0; i < s_.vars.size(); ++i) {
-      const double slack = (s_.box - x[i]) * (s_.box + x[i]);
-      if (!(slack > 0.0)) return false;
-      logdet += std::log(slack);
-    }
-  }
-  obj -= s_.mu * logdet;
   return std::isfinite(obj);
 }
 
-bool LmiNlp::eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool new_x,
-                         Ipopt::Number* grad) {
-  if (s_.barrier && !Update(x, new_x)) return false;
-  return Gradient(x, grad);
-}
-
-bool LmiNlp::Gradient(const Ipopt::Number* x, Ipopt::Number* grad) const {
-  const int n = n_;
+bool LmiNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number*, bool, Ipopt::Number* grad) {
   for (Ipopt::Index i = 0; i < n; ++i) grad[i] = 0.0;
   if (s_.with_t) {
     grad[n - 1] = -1.0;
   } else {
     for (std::size_t i = 0; i < s_.vars.size(); ++i) grad[i] = s_.reduced->cost(s_.vars[i]);
   }
-  if (!s_.barrier) return true;
-  if (BarrierBox()) {
-    // d(-log(box^2 - z^2))/dz = 2 z / (box^2 - z^2).
-    for (std::size_t i = 0; i < s_.vars.size(); ++i) {
-      grad[i] += s_.mu * 2.0 * x[i] / ((s_.box - x[i]) * (s_.box + x[i]));
-    }
-  }
-  for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
-    const ReducedBlock& rb = s_.reduced->blocks[static_cast<std::size_t>(s_.blocks[bi])];
-    const auto& cols = columns_[bi];
-    const auto& terms = term_of_col_[bi];
-    for (std::size_t i = 0; i < cols.size(); ++i) {
-      // d(-log det G)/dz = -tr W.
-      const Eigen::VectorXd d =
-          terms[i] < 0 ? factors_[bi].WhitenedDiagonalMinusIdentity()
-                       : factors_[bi].WhitenedDiagonal(rb.terms[static_cast<std::size_t>(terms[i])]);
-      grad[cols[i]] -= s_.mu * d.sum();
-    }
-  }
-  return AllFinite(grad, n);
+  return true;
 }
 
 bool LmiNlp::eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index,
@@ -247,7 +202,6 @@ bool LmiNlp::eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Ind
 bool LmiNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index,
                         Ipopt::Index, Ipopt::Index* i_row, Ipopt::Index* j_col,
                         Ipopt::Number* values) {
-  if (s_.barrier) return true;  // no constraints
   if (values == nullptr) {
     for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
       const ReducedBlock& rb = s_.reduced->blocks[static_cast<std::size_t>(s_.blocks[bi])];
@@ -284,7 +238,7 @@ bool LmiNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt:
   return AllFinite(values, nnz_jac_);
 }
 
-bool LmiNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
+bool LmiNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number,
                     Ipopt::Index, const Ipopt::Number* lambda, bool, Ipopt::Index nele_hess,
                     Ipopt::Index* i_row, Ipopt::Index* j_col, Ipopt::Number* values) {
   if (values == nullptr) {
@@ -294,127 +248,30 @@ bool LmiNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Num
     }
     return true;
   }
+  for (Ipopt::Index e = 0; e < nele_hess; ++e) values[e] = 0.0;
   if (!Update(x, new_x)) return false;
-  HessianValues(x, obj_factor, lambda, values);
-  // Overflow (data near the double range) must reach Ipopt as an evaluation
-  // error, not as inf in the KKT matrix (MUMPS 5.5 crashed on that).
-  if (!AllFinite(values, nele_hess)) return false;
-  if (s_.barrier && s_.decrement_stop > 0.0 && obj_factor > 0.0) {
-    // Newton decrement of f / mu at x, for the centring stop in the next
-    // intermediate callback (Ipopt evaluates the Hessian at the current
-    // iterate after the callback, so the stop lags one iteration and the
-    // returned point is one step further).
-    Eigen::VectorXd g(n_);
-    std::vector<double> h(values, values + nele_hess);
-    for (double& v : h) v /= obj_factor;
-    Eigen::VectorXd step;
-    if (Gradient(x, g.data()) && (CholeskyStep(g, h, &step) || QrStep(x, g, &step))) {
-      last_decrement_ = std::sqrt(std::max(0.0, -g.dot(step)) / s_.mu);
-    } else {
-      last_decrement_ = std::numeric_limits<double>::infinity();
-    }
-  }
-  return true;
-}
-
-bool LmiNlp::CholeskyStep(const Eigen::VectorXd& grad, const std::vector<double>& hess,
-                        Eigen::VectorXd* step) {
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(hess.size());
-  for (std::size_t e = 0; e < hess.size(); ++e) trip.emplace_back(hess_row_[e], hess_col_[e], hess[e]);
-  Eigen::SparseMatrix<double> H(n_, n_);
-  H.setFromTriplets(trip.begin(), trip.end());
-  if (!newton_pattern_) {
-    newton_llt_.analyzePattern(H);
-    newton_pattern_ = true;
-  }
-  newton_llt_.factorize(H);
-  if (newton_llt_.info() != Eigen::Success) return false;
-  *step = -newton_llt_.solve(grad);
-  return newton_llt_.info() == Eigen::Success && step->allFinite();
-}
-
-bool LmiNlp::QrStep(const Ipopt::Number* x, const Eigen::VectorXd& grad, Eigen::VectorXd* step) const {
-  // Rows: vec(W_k) of every block, then the box's two rows per variable
-  // (whitened coefficients -1/(box - z) and 1/(box + z)).
-  Eigen::Index rows = 0;
-  for (const BlockFactor& f : factors_) rows += f.pivots().size() * f.pivots().size();
-  if (BarrierBox()) rows += 2 * static_cast<Eigen::Index>(s_.vars.size());
-  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(rows, n_);
-  Eigen::Index r0 = 0;
-  for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
-    const std::vector<Eigen::MatrixXd> W = WhitenedTerms(static_cast<int>(bi));
-    const Eigen::Index m2 = factors_[bi].pivots().size() * factors_[bi].pivots().size();
-    for (std::size_t i = 0; i < W.size(); ++i) {
-      V.block(r0, columns_[bi][i], m2, 1) += Eigen::Map<const Eigen::VectorXd>(W[i].data(), m2);
-    }
-    r0 += m2;
-  }
-  if (BarrierBox()) {
-    for (std::size_t i = 0; i < s_.vars.size(); ++i) {
-      V(r0++, static_cast<Eigen::Index>(i)) = -1.0 / (s_.box - x[i]);
-      V(r0++, static_cast<Eigen::Index>(i)) = 1.0 / (s_.box + x[i]);
-    }
-  }
-  if (rows < n_) return false;
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(V);
-  const auto R = qr.matrixQR().topRows(n_).triangularView<Eigen::Upper>();
-  for (Eigen::Index i = 0; i < n_; ++i) {
-    if (qr.matrixQR()(i, i) == 0.0) return false;
-  }
-  // H / mu = R'R: step = -(R'R)^{-1} grad / mu.
-  Eigen::VectorXd u = -grad / s_.mu;
-  R.transpose().solveInPlace(u);
-  R.solveInPlace(u);
-  *step = u;
-  return step->allFinite();
-}
-
-void LmiNlp::HessianValues(const Ipopt::Number* x, double obj_factor,
-                           const Ipopt::Number* lambda, Ipopt::Number* values) const {
-  for (std::size_t e = 0; e < hess_row_.size(); ++e) values[e] = 0.0;
-  if (BarrierBox() && obj_factor != 0.0) {
-    // d^2(-log(box^2 - z^2))/dz^2 = 1/(box - z)^2 + 1/(box + z)^2.
-    for (std::size_t i = 0; i < s_.vars.size(); ++i) {
-      const double a = s_.box - x[i];
-      const double b = s_.box + x[i];
-      const int c = static_cast<int>(i);
-      values[hess_index_[LowerIndex(c, c)]] += obj_factor * s_.mu * (1.0 / (a * a) + 1.0 / (b * b));
-    }
-  }
   for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
     const std::vector<Eigen::MatrixXd> W = WhitenedTerms(static_cast<int>(bi));
     const int nc = static_cast<int>(W.size());
     if (nc == 0) continue;
     const int size = static_cast<int>(factors_[bi].pivots().size());
-    Eigen::MatrixXd H;
-    if (s_.barrier) {
-      // Hessian of -mu log det G: mu <W_k, W_l>.
-      if (obj_factor == 0.0) continue;
-      Eigen::MatrixXd V(size * size, nc);
-      for (int i = 0; i < nc; ++i) {
-        V.col(i) = Eigen::Map<const Eigen::VectorXd>(W[static_cast<std::size_t>(i)].data(),
-                                                     size * size);
+    // The objective is linear: the Hessian of the Lagrangian is
+    // sum_j lambda_j d^2 D_j = sum_j (-2 lambda_j D_j) sum_{i<j} W_k(i,j) W_l(i,j).
+    const int pairs = size * (size - 1) / 2;
+    if (pairs == 0) continue;
+    Eigen::MatrixXd V(pairs, nc);
+    Eigen::VectorXd gamma(pairs);
+    const Eigen::VectorXd& D = factors_[bi].pivots();
+    int row = 0;
+    for (int j = 1; j < size; ++j) {
+      const double gj = -2.0 * lambda[row_offset_[bi] + j] * D(j);
+      for (int i = 0; i < j; ++i) {
+        for (int k = 0; k < nc; ++k) V(row, k) = W[static_cast<std::size_t>(k)](i, j);
+        gamma(row) = gj;
+        ++row;
       }
-      H = (obj_factor * s_.mu) * (V.transpose() * V);
-    } else {
-      // sum_j lambda_j d^2 D_j = sum_j (-2 lambda_j D_j) sum_{i<j} W_k(i,j) W_l(i,j).
-      const int pairs = size * (size - 1) / 2;
-      if (pairs == 0) continue;
-      Eigen::MatrixXd V(pairs, nc);
-      Eigen::VectorXd gamma(pairs);
-      const Eigen::VectorXd& D = factors_[bi].pivots();
-      int row = 0;
-      for (int j = 1; j < size; ++j) {
-        const double gj = -2.0 * lambda[row_offset_[bi] + j] * D(j);
-        for (int i = 0; i < j; ++i) {
-          for (int k = 0; k < nc; ++k) V(row, k) = W[static_cast<std::size_t>(k)](i, j);
-          gamma(row) = gj;
-          ++row;
-        }
-      }
-      H = V.transpose() * (gamma.asDiagonal() * V);
     }
+    const Eigen::MatrixXd H = V.transpose() * (gamma.asDiagonal() * V);
     const auto& cols = columns_[bi];
     for (int a = 0; a < nc; ++a) {
       for (int c = 0; c < nc; ++c) {
@@ -425,6 +282,9 @@ void LmiNlp::HessianValues(const Ipopt::Number* x, double obj_factor,
       }
     }
   }
+  // Overflow (data near the double range) must reach Ipopt as an evaluation
+  // error, not as inf in the KKT matrix (MUMPS 5.5 crashed on that).
+  return AllFinite(values, nele_hess);
 }
 
 void LmiNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n,
@@ -444,10 +304,6 @@ void LmiNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n,
   for (std::size_t b = 0; b < rp.blocks.size(); ++b) {
     const Eigen::Index size = rp.blocks[b].constant.rows();
     result_.duals[b] = Eigen::MatrixXd::Zero(size, size);
-  }
-  if (s_.barrier) {
-    BarrierDuals(xs);
-    return;
   }
   // Multipliers at the returned point (refactor: x may be a trial point).
   for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
@@ -475,54 +331,6 @@ void LmiNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n,
   }
 }
 
-void LmiNlp::BarrierDuals(const Ipopt::Number* xs) {
-  // The barrier's iterates are strictly inside, so every block factors.
-  if (!Update(xs, true)) return;
-  Eigen::VectorXd g(n_);
-  Eigen::VectorXd step;
-  bool have_step = Gradient(xs, g.data());
-  if (have_step) have_step = QrStep(xs, g, &step);
-  if (have_step) result_.decrement = std::sqrt(std::max(0.0, -g.dot(step)) / s_.mu);
-  const ReducedProblem& rp = *s_.reduced;
-  double gap = 0.0;
-  for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
-    const Eigen::MatrixXd& Ci = factors_[bi].inverse_factor();
-    const Eigen::MatrixXd Ginv = Ci.transpose() * Ci;
-    Eigen::MatrixXd Z;
-    if (!have_step) {
-      Z = s_.mu * Ginv;  // the central-path estimate
-    } else {
-      // dG = sum_k step_k G_k (t: -I); Z = mu (G^{-1} - G^{-1} dG G^{-1}),
-      // <G, Z> = mu (m - tr(G^{-1} dG)).
-      const ReducedBlock& rb = rp.blocks[static_cast<std::size_t>(s_.blocks[bi])];
-      const auto& cols = columns_[bi];
-      const auto& terms = term_of_col_[bi];
-      Eigen::MatrixXd dG = Eigen::MatrixXd::Zero(Ginv.rows(), Ginv.cols());
-      for (std::size_t i = 0; i < cols.size(); ++i) {
-        const double v = step(cols[i]);
-        if (terms[i] < 0) {
-          dG.diagonal().array() -= v;
-        } else {
-          dG += v * rb.terms[static_cast<std::size_t>(terms[i])];
-        }
-      }
-      const Eigen::MatrixXd GdG = Ginv * dG;
-      Z = s_.mu * (Ginv - GdG * Ginv);
-      gap += s_.mu * (static_cast<double>(Ginv.rows()) - GdG.trace());
-    }
-    result_.duals[static_cast<std::size_t>(s_.blocks[bi])] = 0.5 * (Z + Z.transpose());
-  }
-  if (!have_step) return;
-  if (BarrierBox()) {
-    // Slacks box - z and box + z: <s, u> = mu (1 - ds / s).
-    for (std::size_t i = 0; i < s_.vars.size(); ++i) {
-      gap += s_.mu * (2.0 + step(static_cast<Eigen::Index>(i)) / (s_.box - xs[i]) -
-                      step(static_cast<Eigen::Index>(i)) / (s_.box + xs[i]));
-    }
-  }
-  if (result_.decrement < 1.0 && std::isfinite(gap)) result_.gap = gap;
-}
-
 bool LmiNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number,
                                    Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                                    Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
@@ -533,10 +341,6 @@ bool LmiNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Nu
   }
   if (s_.with_t && best_t_ >= s_.stop_t) {
     result_.early_stop = true;
-    return false;
-  }
-  if (s_.barrier && s_.decrement_stop > 0.0 && last_decrement_ <= s_.decrement_stop) {
-    result_.centred = true;
     return false;
   }
   return true;

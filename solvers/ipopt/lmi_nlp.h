@@ -1,17 +1,16 @@
-// One Ipopt NLP over a subset of the blocks of a ReducedProblem (see
-// lpv/lmi/ipopt_solver.h for the formulations). Internal to solvers/ipopt.
+// The Ipopt NLP of the pivot formulation (Vanderbei & Benson) over a subset
+// of the blocks of a ReducedProblem: the pivots D_j(G_b(z)) >= 0 of every
+// block as constraints (see NOTES.md; the barrier formulation is
+// stage_nlp.h). Internal to solvers/ipopt.
 #ifndef LPV_SOLVERS_IPOPT_LMI_NLP_H_
 #define LPV_SOLVERS_IPOPT_LMI_NLP_H_
 
 #include <IpTNLP.hpp>
 
 #include <chrono>
-#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 
 #include "lpv/lmi/reduced_problem.h"
 #include "solvers/ipopt/block_factor.h"
@@ -25,16 +24,7 @@ struct NlpSetup {
   /// Phase 1: a margin variable t (the last NLP variable), blocks G_b - t I,
   /// objective -t; otherwise the objective is the reduced cost.
   bool with_t = false;
-  /// Barrier formulation: objective + mu * sum_b -log det; no constraints.
-  /// The box |z_j| <= box is then part of the barrier (mu * -log(box^2 -
-  /// z_j^2)), not an Ipopt bound, so that the whole subproblem is one
-  /// self-concordant function and its Newton decrement measures centring.
-  bool barrier = false;
-  double mu = 1.0;
   double box = 2e19;  ///< |z_j| <= box (>= 1e19: no bound)
-  /// Barrier: stop (user stop, result.centred) once an iterate's Newton
-  /// decrement is at most this (0: only Ipopt's own convergence test).
-  double decrement_stop = 0.0;
   Eigen::VectorXd z_start;  ///< reduced size
   double t_start = 0.0;
   /// Phase 1: stop (user stop) once a positive definite point with
@@ -49,17 +39,8 @@ struct NlpResult {
   double t = 0.0;
   double objective = 0.0;
   /// Multiplier matrices Z_b (problem's block order, zero for blocks not in
-  /// the NLP), from the pivot multipliers or, for the barrier, the
-  /// Newton-corrected Z_b = mu G^{-1} (G - dG) G^{-1} (dG the Newton step's
-  /// change of G_b): it satisfies the dual equations of the subproblem's
-  /// blocks exactly and is positive semidefinite when decrement < 1.
+  /// the NLP), from the pivot multipliers.
   std::vector<Eigen::MatrixXd> duals;
-  /// Barrier: Newton decrement at the returned point (NaN if not computed).
-  double decrement = std::numeric_limits<double>::quiet_NaN();
-  /// Barrier: duality gap sum_b <G_b, Z_b> (+ the box's) of the corrected
-  /// duals; +inf unless decrement < 1 (the duals are then not PSD).
-  double gap = std::numeric_limits<double>::infinity();
-  bool centred = false;        ///< barrier: stopped by decrement_stop
   bool early_stop = false;     ///< stopped at a point with t >= stop_t
   bool deadline_hit = false;
   bool have_final = false;     ///< finalize_solution ran
@@ -112,26 +93,6 @@ class LmiNlp : public Ipopt::TNLP {
   double LinearObjective(const Ipopt::Number* x) const;
   /// Whitened coefficients of block b for its columns (t: -I).
   std::vector<Eigen::MatrixXd> WhitenedTerms(int b) const;
-  /// True when the box is part of the barrier.
-  bool BarrierBox() const { return s_.barrier && s_.box < 1e19; }
-  /// Gradient of the objective at x (factors current); false if not finite.
-  bool Gradient(const Ipopt::Number* x, Ipopt::Number* grad) const;
-  /// Lower-triangle Hessian values (hess_row_/hess_col_ order) at x, scaled
-  /// by obj_factor (factors current).
-  void HessianValues(const Ipopt::Number* x, double obj_factor, const Ipopt::Number* lambda,
-                     Ipopt::Number* values) const;
-  /// Barrier: Newton step -H^{-1} g from the gradient and Hessian values at
-  /// the same point by a sparse Cholesky of H; false when that breaks down.
-  bool CholeskyStep(const Eigen::VectorXd& grad, const std::vector<double>& hess,
-                    Eigen::VectorXd* step);
-  /// Barrier: the same step from a QR factorisation of the stacked whitened
-  /// coefficients V (H / mu = V'V) at x (factors current). R is as well
-  /// conditioned as V, i.e. cond(G), while H's condition is cond(G)^2: its
-  /// Cholesky broke down below mu ~ 1e-8 at n = 16. Costs about two Hessian
-  /// evaluations; false when V has a zero column.
-  bool QrStep(const Ipopt::Number* x, const Eigen::VectorXd& grad, Eigen::VectorXd* step) const;
-  /// Barrier: result_.duals (Newton-corrected), decrement and gap at xs.
-  void BarrierDuals(const Ipopt::Number* xs);
 
   NlpSetup s_;
   int n_ = 0;                                // NLP variables
@@ -150,9 +111,6 @@ class LmiNlp : public Ipopt::TNLP {
   NlpResult result_;
   double best_t_ = -2e19;
   Eigen::VectorXd best_x_;
-  double last_decrement_ = std::numeric_limits<double>::infinity();
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> newton_llt_;
-  bool newton_pattern_ = false;
 };
 
 }  // namespace lpv::ipopt_internal

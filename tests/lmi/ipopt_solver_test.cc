@@ -4,10 +4,9 @@
 // Every verdict below comes from lpv/lmi/verdict.h (the independent
 // eigenvalue and certificate checks), never from the solver's status.
 //
-// Tolerances. The barrier path stops when the duality-gap bound
-// mu * sum(block sizes) is below the solve tolerance (1e-8 relative); the
-// centering of each subproblem is only 1e-6 accurate (see ipopt_solver.cc),
-// which moves the optimum by far less than the gap. Optima are compared with
+// Tolerances. The barrier path stops when the duality gap of its
+// Newton-corrected duals is below the solve tolerance (1e-8 relative). Optima
+// are compared with
 // CSDP (itself 1e-8) to 1e-6 relative: the benchmark's agreement goal, two
 // orders above either solver's tolerance, and far below the O(1) error of a
 // wrong formulation.

@@ -1,0 +1,181 @@
+#include "solvers/ipopt/scaled_stage.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+
+namespace lpv::ipopt_internal {
+namespace {
+
+/// The symmetric m x m matrix whose column-major entries are v.
+Eigen::MatrixXd Unvec(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index m) {
+  const Eigen::Map<const Eigen::MatrixXd> M(v.data(), m, m);
+  return 0.5 * (M + M.transpose());
+}
+
+}  // namespace
+
+bool ScaledStage::Build(const PathShape& shape, const BarrierPoint& base) {
+  shape_ = &shape;
+  const ReducedProblem& rp = *shape.reduced;
+  const Eigen::Index nv = static_cast<Eigen::Index>(shape.vars.size());
+  const Eigen::Index nu = nv + (shape.with_t ? 1 : 0);
+  const bool box = shape.box < 1e19;
+  std::vector<int> col_of_var(static_cast<std::size_t>(rp.num_reduced), -1);
+  for (Eigen::Index i = 0; i < nv; ++i) {
+    col_of_var[static_cast<std::size_t>(shape.vars[static_cast<std::size_t>(i)])] = static_cast<int>(i);
+  }
+  const std::size_t nb = shape.blocks.size();
+  C_.assign(nb, Eigen::MatrixXd());
+  Ci_.assign(nb, Eigen::MatrixXd());
+  Eigen::Index rows = 0;
+  for (std::size_t bi = 0; bi < nb; ++bi) {
+    const Eigen::MatrixXd& G = base.G[bi];
+    if (!G.allFinite()) return false;
+    Eigen::LLT<Eigen::MatrixXd> llt(G);
+    if (llt.info() != Eigen::Success) return false;
+    C_[bi] = llt.matrixL();
+    Ci_[bi] = Eigen::MatrixXd::Identity(G.rows(), G.cols());
+    C_[bi].triangularView<Eigen::Lower>().solveInPlace(Ci_[bi]);
+    if (!Ci_[bi].allFinite()) return false;
+    rows += G.rows() * G.rows();
+  }
+  if (box) {
+    slack_lo_ = shape.box - base.u.head(nv).array();
+    slack_hi_ = shape.box + base.u.head(nv).array();
+    if (!(slack_lo_.minCoeff() > 0.0) || !(slack_hi_.minCoeff() > 0.0)) return false;
+    rows += 2 * nv;
+  }
+  if (rows < nu) return false;
+
+  // V: vec(C^{-1} G_i C^{-T}) per block and column; the box rows -1/(box - z)
+  // and 1/(box + z).
+  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(rows, nu);
+  Eigen::Index r0 = 0;
+  for (std::size_t bi = 0; bi < nb; ++bi) {
+    const ReducedBlock& rb = rp.blocks[static_cast<std::size_t>(shape.blocks[bi])];
+    const Eigen::MatrixXd& Ci = Ci_[bi];
+    const Eigen::Index m = Ci.rows();
+    for (std::size_t t = 0; t < rb.vars.size(); ++t) {
+      const int c = col_of_var[static_cast<std::size_t>(rb.vars[t])];
+      if (c < 0) continue;
+      const Eigen::MatrixXd W = Ci * (rb.terms[t] * Ci.transpose());
+      V.block(r0, c, m * m, 1) = Eigen::Map<const Eigen::VectorXd>(W.data(), m * m);
+    }
+    if (shape.with_t) {
+      const Eigen::MatrixXd W = -(Ci * Ci.transpose());
+      V.block(r0, nu - 1, m * m, 1) = Eigen::Map<const Eigen::VectorXd>(W.data(), m * m);
+    }
+    r0 += m * m;
+  }
+  if (box) {
+    for (Eigen::Index i = 0; i < nv; ++i) {
+      V(r0++, i) = -1.0 / slack_lo_(i);
+      V(r0++, i) = 1.0 / slack_hi_(i);
+    }
+  }
+  if (!V.allFinite()) return false;
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(V);
+  R_ = qr.matrixQR().topRows(nu).triangularView<Eigen::Upper>();
+  const double rmax = R_.diagonal().cwiseAbs().maxCoeff();
+  if (!(rmax > 0.0) || !std::isfinite(rmax)) return false;
+  for (Eigen::Index i = 0; i < nu; ++i) {
+    if (!(std::abs(R_(i, i)) > 1e-14 * rmax)) return false;
+  }
+  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(rows, nu);
+
+  // The stage problem: Ghat_b(w) = I + mat(Q_b w), box blocks 1 + Q_s w.
+  setup_ = StageSetup();
+  setup_.n = nu;
+  r0 = 0;
+  for (std::size_t bi = 0; bi < nb; ++bi) {
+    const Eigen::Index m = Ci_[bi].rows();
+    StageBlock blk;
+    blk.m = m;
+    blk.Q = Q.middleRows(r0, m * m);
+    // Symmetrise each column's matrix (Q's are symmetric to roundoff).
+    for (Eigen::Index j = 0; j < nu; ++j) {
+      Eigen::Map<Eigen::MatrixXd> Qj(blk.Q.col(j).data(), m, m);
+      const Eigen::MatrixXd S = 0.5 * (Qj + Qj.transpose());
+      Qj = S;
+    }
+    setup_.blocks.push_back(std::move(blk));
+    r0 += m * m;
+  }
+  if (box) setup_.Qs = Q.middleRows(r0, 2 * nv);
+  // Cost R^{-T} c: as Q' y from dual-feasible multipliers when there are
+  // some (c = V' y with y = [vec(C' Z C); s u]), directly otherwise.
+  if (base.Z.size() == nb && (!box || base.box_lower.size() == nv)) {
+    Eigen::VectorXd y(rows);
+    r0 = 0;
+    for (std::size_t bi = 0; bi < nb; ++bi) {
+      const Eigen::Index m = Ci_[bi].rows();
+      const Eigen::MatrixXd Zw = C_[bi].transpose() * base.Z[bi] * C_[bi];
+      y.segment(r0, m * m) = Eigen::Map<const Eigen::VectorXd>(Zw.data(), m * m);
+      r0 += m * m;
+    }
+    if (box) {
+      for (Eigen::Index i = 0; i < nv; ++i) {
+        y(r0++) = slack_lo_(i) * base.box_lower(i);
+        y(r0++) = slack_hi_(i) * base.box_upper(i);
+      }
+    }
+    setup_.cost = Q.transpose() * y;
+  } else {
+    setup_.cost = R_.transpose().triangularView<Eigen::Lower>().solve(shape.cost);
+  }
+  return setup_.cost.allFinite();
+}
+
+Eigen::VectorXd ScaledStage::Step(const Eigen::VectorXd& w) const {
+  return R_.triangularView<Eigen::Upper>().solve(w);
+}
+
+double ScaledStage::MaxStep(const Eigen::VectorXd& d) const {
+  double worst = 0.0;  // max over blocks of -lambda_min(mat(Q_b d))
+  for (const StageBlock& blk : setup_.blocks) {
+    const Eigen::MatrixXd D = Unvec(blk.Q * d, blk.m);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(D, Eigen::EigenvaluesOnly);
+    worst = std::max(worst, -eig.eigenvalues()(0));
+  }
+  if (setup_.Qs.rows() > 0) worst = std::max(worst, -(setup_.Qs * d).minCoeff());
+  return worst > 0.0 ? 1.0 / worst : 1e300;
+}
+
+Eigen::VectorXd ScaledStage::StepTranspose(const Eigen::VectorXd& e) const {
+  return R_.transpose().triangularView<Eigen::Lower>().solve(e);
+}
+
+BarrierPoint ScaledStage::Advance(const BarrierPoint& base, const Eigen::VectorXd& w,
+                                  const std::vector<Eigen::MatrixXd>& Zhat,
+                                  const Eigen::VectorXd& zs_hat) const {
+  BarrierPoint next;
+  next.u = base.u + Step(w);
+  const std::size_t nb = C_.size();
+  next.G.resize(nb);
+  next.Z.resize(nb);
+  for (std::size_t bi = 0; bi < nb; ++bi) {
+    const StageBlock& blk = setup_.blocks[bi];
+    Eigen::MatrixXd Ghat = Unvec(blk.Q * w, blk.m);
+    Ghat.diagonal().array() += 1.0;
+    const Eigen::MatrixXd G = C_[bi] * Ghat * C_[bi].transpose();
+    next.G[bi] = 0.5 * (G + G.transpose());
+    const Eigen::MatrixXd Z = Ci_[bi].transpose() * Zhat[bi] * Ci_[bi];
+    next.Z[bi] = 0.5 * (Z + Z.transpose());
+  }
+  if (shape_->box < 1e19) {
+    const Eigen::Index nv = slack_lo_.size();
+    next.box_lower.resize(nv);
+    next.box_upper.resize(nv);
+    for (Eigen::Index i = 0; i < nv; ++i) {
+      // The stage's scalar multipliers are s u (the slacks are scaled to 1).
+      next.box_lower(i) = zs_hat(2 * i) / slack_lo_(i);
+      next.box_upper(i) = zs_hat(2 * i + 1) / slack_hi_(i);
+    }
+  }
+  return next;
+}
+
+}  // namespace lpv::ipopt_internal

@@ -1,0 +1,90 @@
+// One barrier stage in coordinates whitened at the stage's base point.
+//
+// The barrier Hessian H = mu V'V (V the stacked whitened coefficients
+// vec(C_b^{-1} G_bi C_b^{-T}) of every block and of the phase-1 box) has
+// condition cond(G)^2: near an optimum with singular blocks it is beyond
+// double precision below mu ~ 1e-8 at n = 16, and Ipopt's Newton steps (an
+// LDL' of H) lose every digit. A stage therefore works in coordinates w with
+// u = u_k + R^{-1} w, V = Q R (thin QR): the blocks become
+//   Ghat_b(w) = I + sum_j w_j Q_bj,  G_b = C_b Ghat_b C_b',
+// whose Hessian at w = 0 is mu I, and whose data Q_bj are computed from the
+// orthonormal Q, not by combining the original coefficients with the
+// ill-conditioned R^{-1}. The cost in w is R^{-T} c, computed as Q' y from
+// dual-feasible multipliers y of the previous stage when there are some
+// (c = V'y), so that it is as accurate as Q. The base point's blocks are
+// carried from stage to stage (G_b <- C_b Ghat_b(w) C_b'), not recomputed
+// from u. Internal to solvers/ipopt.
+#ifndef LPV_SOLVERS_IPOPT_SCALED_STAGE_H_
+#define LPV_SOLVERS_IPOPT_SCALED_STAGE_H_
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lpv/lmi/reduced_problem.h"
+#include "solvers/ipopt/stage_nlp.h"
+
+namespace lpv::ipopt_internal {
+
+/// Where a barrier path is: the point, its blocks and the last duals.
+struct BarrierPoint {
+  /// Columns: the reduced scalars `vars` of the path, then t (phase 1).
+  Eigen::VectorXd u;
+  /// G_b(u) (phase 1: minus t I), one per path block, carried accurately.
+  std::vector<Eigen::MatrixXd> G;
+  /// Dual-feasible multipliers of the previous stage (same order as G),
+  /// empty when there are none yet.
+  std::vector<Eigen::MatrixXd> Z;
+  /// Box multipliers (phase 1) of box - z_i and box + z_i, when Z is set.
+  Eigen::VectorXd box_lower, box_upper;
+};
+
+/// What a path is: its columns, blocks, cost and box.
+struct PathShape {
+  const ReducedProblem* reduced = nullptr;
+  std::vector<int> vars;    ///< reduced scalars (increasing)
+  std::vector<int> blocks;  ///< blocks of `reduced`
+  bool with_t = false;      ///< phase 1: t is the last column, blocks G_b - t I
+  double box = 2e19;        ///< |z_i| <= box in the barrier (>= 1e19: none)
+  Eigen::VectorXd cost;     ///< cost over the columns
+};
+
+class ScaledStage {
+ public:
+  /// Builds the stage at `base`; false (no stage) when a block of the base
+  /// is not positive definite or V is rank deficient (a column of the path
+  /// in no block of it).
+  bool Build(const PathShape& shape, const BarrierPoint& base);
+  /// The stage problem in w: the path's blocks, then the box's two scalar
+  /// blocks per scalar (box - z_i, box + z_i, each scaled to 1 at the base).
+  const StageSetup& setup() const { return setup_; }
+  /// Multiplies the stage cost by `factor` (the path solves c'w / mu - log
+  /// det: Hessian I at w = 0 and gradients of the size of the Newton
+  /// decrement, whatever mu, so that Ipopt's absolute tolerances mean the
+  /// same at every stage).
+  void ScaleCost(double factor) { setup_.cost *= factor; }
+  /// Largest a (up to 1e300) with every stage block positive definite at
+  /// w = a d: 1 / max(0, -lambda_min(mat(Q_b d))) over the blocks.
+  double MaxStep(const Eigen::VectorXd& d) const;
+  /// Change of the columns for a stage point w: R^{-1} w.
+  Eigen::VectorXd Step(const Eigen::VectorXd& w) const;
+  /// R^{-T} e (a linear functional e'u of the columns is e'u_k + (R^{-T}e)'w).
+  Eigen::VectorXd StepTranspose(const Eigen::VectorXd& e) const;
+  /// The base moved to w with the stage's multipliers (StageResult::Z and
+  /// zs, in the units of the unscaled cost: multiplied by mu).
+  BarrierPoint Advance(const BarrierPoint& base, const Eigen::VectorXd& w,
+                       const std::vector<Eigen::MatrixXd>& Zhat,
+                       const Eigen::VectorXd& zs_hat) const;
+
+ private:
+  const PathShape* shape_ = nullptr;
+  StageSetup setup_;
+  Eigen::MatrixXd R_;                 // columns x columns, upper triangular
+  std::vector<Eigen::MatrixXd> C_;    // Cholesky factor of each base block
+  std::vector<Eigen::MatrixXd> Ci_;   // its inverse
+  Eigen::VectorXd slack_lo_, slack_hi_;  // box - z, box + z at the base
+};
+
+}  // namespace lpv::ipopt_internal
+
+#endif  // LPV_SOLVERS_IPOPT_SCALED_STAGE_H_

@@ -1,0 +1,130 @@
+// The Ipopt NLP of one barrier stage in scaled coordinates (scaled_stage.h):
+//
+//   min_w  c'w - sum_b log det(I + mat(Q_b w)) - sum_i log(1 + (Q_s w)_i),
+//
+// unconstrained, with dense blocks (Q_b is m_b^2 x n: column j is vec of the
+// symmetric coefficient of w_j) and scalar blocks (the rows of Q_s). The
+// cost already carries 1/mu, so the Hessian is I at w = 0 and the gradient
+// is of the size of the Newton decrement. All derivatives are exact and
+// computed with dense level-3 kernels: for a block with Cholesky factor L,
+// W_j = L^{-1} Q_j L^{-T} for all j by two triangular solves on the
+// m x (m n) matrix [Q_1 ... Q_n]; gradient -tr W_j, Hessian <W_j, W_k>.
+// Internal to solvers/ipopt.
+#ifndef LPV_SOLVERS_IPOPT_STAGE_NLP_H_
+#define LPV_SOLVERS_IPOPT_STAGE_NLP_H_
+
+#include <IpTNLP.hpp>
+
+#include <chrono>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace lpv::ipopt_internal {
+
+struct StageBlock {
+  Eigen::Index m = 0;
+  Eigen::MatrixXd Q;  ///< m^2 x n
+};
+
+struct StageSetup {
+  Eigen::Index n = 0;
+  std::vector<StageBlock> blocks;
+  Eigen::MatrixXd Qs;    ///< scalar blocks (rows x n), may have no rows
+  Eigen::VectorXd cost;  ///< n
+  Eigen::VectorXd w_start;  ///< n (empty: 0); must be inside the domain
+  /// Stop (user stop, centred) once an iterate's Newton decrement is at most
+  /// this.
+  double decrement_stop = 0.25;
+  /// Phase 1: stop (user stop, early_stop) once a point with
+  /// t = t_offset + t_direction'w >= stop_t has been evaluated (when
+  /// t_direction has n entries).
+  Eigen::VectorXd t_direction;
+  double t_offset = 0.0;
+  double stop_t = 2e19;
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+};
+
+struct StageResult {
+  bool have_final = false;
+  Eigen::VectorXd w;
+  double t = 0.0;
+  /// Newton-corrected multipliers Zhat_b = Ghat^{-1} - Ghat^{-1} dG Ghat^{-1}
+  /// (dG the Newton step's change of the block) and the same for the
+  /// scalars: they satisfy the stage's dual equations exactly and are PSD
+  /// when decrement < 1.
+  std::vector<Eigen::MatrixXd> Z;
+  Eigen::VectorXd zs;
+  double decrement = std::numeric_limits<double>::quiet_NaN();
+  /// sum <Ghat_b, Zhat_b> + sum s_i zs_i; +inf unless decrement < 1.
+  double gap = std::numeric_limits<double>::infinity();
+  bool centred = false;
+  bool early_stop = false;
+  bool deadline_hit = false;
+};
+
+class StageNlp : public Ipopt::TNLP {
+ public:
+  explicit StageNlp(StageSetup setup);
+  const StageResult& result() const { return result_; }
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
+                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override;
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                       Ipopt::Number* g_l, Ipopt::Number* g_u) override;
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number* z_l, Ipopt::Number* z_u, Ipopt::Index m,
+                          bool init_lambda, Ipopt::Number* lambda) override;
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj) override;
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
+                   Ipopt::Number* grad) override;
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
+              Ipopt::Number* g) override;
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
+                  Ipopt::Index nele_jac, Ipopt::Index* i_row, Ipopt::Index* j_col,
+                  Ipopt::Number* values) override;
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
+              Ipopt::Index m, const Ipopt::Number* lambda, bool new_lambda,
+              Ipopt::Index nele_hess, Ipopt::Index* i_row, Ipopt::Index* j_col,
+              Ipopt::Number* values) override;
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number* z_l, const Ipopt::Number* z_u, Ipopt::Index m,
+                         const Ipopt::Number* g, const Ipopt::Number* lambda,
+                         Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter,
+                             Ipopt::Number obj_value, Ipopt::Number inf_pr,
+                             Ipopt::Number inf_du, Ipopt::Number mu, Ipopt::Number d_norm,
+                             Ipopt::Number regularization_size, Ipopt::Number alpha_du,
+                             Ipopt::Number alpha_pr, Ipopt::Index ls_trials,
+                             const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+
+ private:
+  /// Factors every block at x (cached); false outside the domain.
+  bool Factor(const Ipopt::Number* x, bool new_x);
+  /// The whitened coefficients V_b = [vec W_j] of every block (after Factor).
+  void Whiten();
+  void Gradient(Eigen::VectorXd* g) const;
+  void Hessian(Eigen::MatrixXd* H) const;
+  /// Newton step -H^{-1} g; false when H is not positive definite.
+  static bool Step(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, Eigen::VectorXd* step);
+
+  StageSetup s_;
+  Eigen::VectorXd x_;                  // point of the factors
+  std::vector<Eigen::MatrixXd> L_;     // Cholesky factors
+  std::vector<Eigen::MatrixXd> V_;     // whitened coefficients (m^2 x n)
+  Eigen::VectorXd slack_;              // 1 + Qs x
+  bool factored_ = false;
+  bool factor_ok_ = false;
+  bool whitened_ = false;
+  double last_decrement_ = std::numeric_limits<double>::infinity();
+  double best_t_ = -std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_x_;
+  StageResult result_;
+};
+
+}  // namespace lpv::ipopt_internal
+
+#endif  // LPV_SOLVERS_IPOPT_STAGE_NLP_H_

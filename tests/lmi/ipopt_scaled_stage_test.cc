@@ -1,0 +1,170 @@
+// Tests of the scaled barrier stage of the Ipopt backend
+// (solvers/ipopt/scaled_stage.h, stage_nlp.h): the change of coordinates is
+// exact, the stage's Hessian at its base is the identity, the derivatives
+// handed to Ipopt match finite differences, and the Newton-corrected duals
+// satisfy the dual equations of the original problem.
+//
+// Tolerances: quantities computed by a QR and two triangular solves of
+// well-conditioned (n <= 10) data are compared at 1e-10 relative; finite
+// differences (central, h = 1e-6) at 1e-6 relative, their truncation error
+// being O(h^2) times third derivatives of size O(1) at points well inside.
+#include "solvers/ipopt/scaled_stage.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <numeric>
+#include <vector>
+
+#include "lpv/lmi/reduced_problem.h"
+#include "solvers/ipopt/stage_nlp.h"
+#include "tests/support/lmi_test_problems.h"
+
+namespace lpv::ipopt_internal {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+struct Fixture {
+  ReducedProblem rp;
+  PathShape shape;
+  BarrierPoint base;
+};
+
+// Phase 1 of the common-Lyapunov margin problem for three 3x3 matrices, at
+// z = 0 (P = 0) and t = -2: every block G_b(0) - t I is positive definite.
+Fixture MakeFixture() {
+  Fixture f;
+  const auto mp = lpv::testing::MakeMarginProblem(
+      lpv::testing::RandomPolytope(3, 3, 0.5, 0.3, 7), 100.0, LmiRole::kSampled);
+  f.rp = ReduceProblem(mp->problem);
+  f.shape.reduced = &f.rp;
+  f.shape.vars.resize(static_cast<std::size_t>(f.rp.num_reduced));
+  std::iota(f.shape.vars.begin(), f.shape.vars.end(), 0);
+  f.shape.blocks.resize(f.rp.blocks.size());
+  std::iota(f.shape.blocks.begin(), f.shape.blocks.end(), 0);
+  f.shape.with_t = true;
+  f.shape.box = 10.0;
+  const Eigen::Index nu = f.rp.num_reduced + 1;
+  f.shape.cost = VectorXd::Zero(nu);
+  f.shape.cost(nu - 1) = -1.0;
+  const double t = -2.0;
+  f.base.u = VectorXd::Zero(nu);
+  f.base.u(nu - 1) = t;
+  for (std::size_t b = 0; b < f.rp.blocks.size(); ++b) {
+    MatrixXd G = f.rp.BlockValue(static_cast<int>(b), VectorXd::Zero(f.rp.num_reduced));
+    G.diagonal().array() -= t;
+    f.base.G.push_back(G);
+  }
+  return f;
+}
+
+/// G_b - t I at the columns u, from the original data.
+MatrixXd BlockAt(const Fixture& f, std::size_t b, const VectorXd& u) {
+  MatrixXd G = f.rp.BlockValue(static_cast<int>(b), u.head(f.rp.num_reduced));
+  G.diagonal().array() -= u(u.size() - 1);
+  return G;
+}
+
+TEST(IpoptScaledStageTest, AdvanceMatchesTheOriginalBlocksAndTheHessianIsIdentityAtTheBase) {
+  Fixture f = MakeFixture();
+  ScaledStage stage;
+  ASSERT_TRUE(stage.Build(f.shape, f.base));
+  const StageSetup& s = stage.setup();
+  const Eigen::Index n = s.n;
+  ASSERT_EQ(n, f.rp.num_reduced + 1);
+  // A point inside: small w.
+  VectorXd w = VectorXd::LinSpaced(n, -0.05, 0.05);
+  std::vector<MatrixXd> Z(s.blocks.size());
+  for (std::size_t b = 0; b < s.blocks.size(); ++b) {
+    Z[b] = MatrixXd::Identity(s.blocks[b].m, s.blocks[b].m);
+  }
+  const BarrierPoint next = stage.Advance(f.base, w, Z, VectorXd::Ones(s.Qs.rows()));
+  for (std::size_t b = 0; b < f.rp.blocks.size(); ++b) {
+    const MatrixXd G = BlockAt(f, b, next.u);
+    EXPECT_LT((G - next.G[b]).norm(), 1e-10 * G.norm()) << "block " << b;
+  }
+  // The stage Hessian at w = 0 (obj_factor 1) is the identity.
+  StageNlp nlp(s);
+  const Ipopt::Index nnz = static_cast<Ipopt::Index>(n * (n + 1) / 2);
+  std::vector<double> h(static_cast<std::size_t>(nnz));
+  const VectorXd zero = VectorXd::Zero(n);
+  ASSERT_TRUE(nlp.eval_h(static_cast<Ipopt::Index>(n), zero.data(), true, 1.0, 0, nullptr, false,
+                         nnz, nullptr, nullptr, h.data()));
+  std::size_t e = 0;
+  for (Eigen::Index r = 0; r < n; ++r) {
+    for (Eigen::Index c = 0; c <= r; ++c) EXPECT_NEAR(h[e++], r == c ? 1.0 : 0.0, 1e-10);
+  }
+}
+
+TEST(IpoptScaledStageTest, DerivativesMatchFiniteDifferences) {
+  Fixture f = MakeFixture();
+  ScaledStage stage;
+  ASSERT_TRUE(stage.Build(f.shape, f.base));
+  const StageSetup& s = stage.setup();
+  const Eigen::Index n = s.n;
+  StageNlp nlp(s);
+  const VectorXd w = VectorXd::LinSpaced(n, -0.1, 0.07);
+  auto value = [&](const VectorXd& x) {
+    double v = 0.0;
+    EXPECT_TRUE(nlp.eval_f(static_cast<Ipopt::Index>(n), x.data(), true, v));
+    return v;
+  };
+  auto gradient = [&](const VectorXd& x) {
+    VectorXd g(n);
+    EXPECT_TRUE(nlp.eval_grad_f(static_cast<Ipopt::Index>(n), x.data(), true, g.data()));
+    return g;
+  };
+  const VectorXd g = gradient(w);
+  const Ipopt::Index nnz = static_cast<Ipopt::Index>(n * (n + 1) / 2);
+  std::vector<double> h(static_cast<std::size_t>(nnz));
+  ASSERT_TRUE(nlp.eval_h(static_cast<Ipopt::Index>(n), w.data(), true, 1.0, 0, nullptr, false,
+                         nnz, nullptr, nullptr, h.data()));
+  const double step = 1e-6;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    VectorXd wp = w, wm = w;
+    wp(j) += step;
+    wm(j) -= step;
+    const double fd = (value(wp) - value(wm)) / (2.0 * step);
+    EXPECT_NEAR(g(j), fd, 1e-6 * (1.0 + std::abs(fd))) << "gradient " << j;
+    const VectorXd gd = (gradient(wp) - gradient(wm)) / (2.0 * step);
+    for (Eigen::Index r = j; r < n; ++r) {
+      const double hr = h[static_cast<std::size_t>(r * (r + 1) / 2 + j)];
+      EXPECT_NEAR(hr, gd(r), 1e-6 * (1.0 + std::abs(gd(r)))) << "hessian " << r << ", " << j;
+    }
+  }
+}
+
+// The corrected duals of a stage, mapped back by Advance, satisfy the dual
+// equations of the original phase-1 problem: sum_b <F_bk, Z_b> - u_lo_k +
+// u_hi_k = c_k (0 for the scalars, -1 for t).
+TEST(IpoptScaledStageTest, CorrectedDualsSatisfyTheOriginalDualEquations) {
+  Fixture f = MakeFixture();
+  ScaledStage stage;
+  ASSERT_TRUE(stage.Build(f.shape, f.base));
+  StageSetup s = stage.setup();
+  const Eigen::Index n = s.n;
+  StageNlp nlp(s);
+  // Any interior point: finalize computes the Newton step and the duals.
+  const VectorXd w = VectorXd::LinSpaced(n, -0.02, 0.03);
+  nlp.finalize_solution(Ipopt::SUCCESS, static_cast<Ipopt::Index>(n), w.data(), nullptr, nullptr,
+                        0, nullptr, nullptr, 0.0, nullptr, nullptr);
+  const StageResult& r = nlp.result();
+  ASSERT_TRUE(r.have_final);
+  const BarrierPoint next = stage.Advance(f.base, r.w, r.Z, r.zs);
+  const Eigen::Index nv = f.rp.num_reduced;
+  VectorXd residual = -f.shape.cost;
+  for (std::size_t b = 0; b < f.rp.blocks.size(); ++b) {
+    const ReducedBlock& rb = f.rp.blocks[b];
+    for (std::size_t k = 0; k < rb.vars.size(); ++k) {
+      residual(rb.vars[k]) += MatrixXd(rb.terms[k]).cwiseProduct(next.Z[b]).sum();
+    }
+    residual(nv) -= next.Z[b].trace();
+  }
+  residual.head(nv) += -next.box_lower + next.box_upper;
+  EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-10) << residual.transpose();
+}
+
+}  // namespace
+}  // namespace lpv::ipopt_internal
