@@ -93,20 +93,29 @@ def main():
         for n in sizes:
             for N in points:
                 path = os.path.join(tmp, "%s_n%d_N%d.dat-s" % (kind, n, N))
+                cmd = [a.tool, "--kind", kind, "--n", str(n), "--points", str(N),
+                       "--seed", str(1000 * n + N), "--export", path]
                 try:
-                    p = subprocess.run([a.tool, "--kind", kind, "--n", str(n), "--points", str(N),
-                                        "--seed", str(1000 * n + N), "--export", path],
-                                       capture_output=True, text=True, timeout=a.timeout)
+                    p = subprocess.run(cmd, capture_output=True, text=True, timeout=a.timeout)
                 except subprocess.TimeoutExpired:
-                    line = "| %s | %d | %d | - | in-process solves over %.0f s: not run |" % (
-                        kind, n, N, a.timeout)
-                    lines.append(line)
-                    print(line, flush=True)
-                    continue
+                    # Ipopt and the CSDP library run in one process: when that is
+                    # over the limit, time Ipopt alone (the CSDP library is then
+                    # reported as over the limit).
+                    try:
+                        p = subprocess.run(cmd + ["--skip-csdp"], capture_output=True, text=True,
+                                           timeout=a.timeout)
+                    except subprocess.TimeoutExpired:
+                        line = "| %s | %d | %d | - | in-process solves over %.0f s: not run |" % (
+                            kind, n, N, a.timeout)
+                        lines.append(line)
+                        print(line, flush=True)
+                        continue
                 if p.returncode != 0:
                     print("tool failed:", p.stderr, file=sys.stderr)
                     return 1
                 r = json.loads(p.stdout)
+                # Skipped (over the limit): a lower bound of its time.
+                r.setdefault("csdp_lib", {"status": "timeout", "seconds": a.timeout})
                 r["csdp_bin"] = csdp_case(path, a.timeout)
                 r["sdpa_bin"] = sdpa_case(path, a.timeout)
                 rows.append(r)
@@ -118,9 +127,16 @@ def main():
                         return "n/a"
                     return "%.1e" % (abs(x - ref) / max(1.0, abs(ref)))
 
-                line = "| %s | %d | %d | %d | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f | %d | %s, %s | %s / %s / %s |" % (
-                    kind, n, N, r["lmis"], ip["seconds"], cb["seconds"], sb["seconds"],
-                    cl["seconds"], ip["seconds"] / cb["seconds"], ip["seconds"] / cl["seconds"],
+                def secs(d):  # a run over the limit: its time is a lower bound
+                    return (">%.0f" if d.get("status") == "timeout" else "%.3f") % d["seconds"]
+
+                def ratio(d):
+                    return ("<%.2f" if d.get("status") == "timeout" else "%.2f") % (
+                        ip["seconds"] / d["seconds"])
+
+                line = "| %s | %d | %d | %d | %.3f | %s | %s | %s | %s | %s | %d | %s, %s | %s / %s / %s |" % (
+                    kind, n, N, r["lmis"], ip["seconds"], secs(cb), secs(sb), secs(cl), ratio(cb),
+                    ratio(cl),
                     ip["active"], rel(ip.get("objective")), rel(sb.get("objective")),
                     ip["verdict"], verdict_of(cb.get("objective")),
                     verdict_of(sb.get("objective")))

@@ -43,10 +43,13 @@ const char* IpoptFormulationName(IpoptFormulation f);
 
 struct IpoptBackendOptions {
   IpoptFormulation formulation = IpoptFormulation::kBarrier;
-  /// Phase 1 box |z_j| <= variable_bound on the (reduced) decision scalars,
-  /// which keeps phase 1 bounded. A certificate found with the box active is
-  /// not a certificate for the unbounded problem (the verdict layer rejects
-  /// it), so choose it well above the size of any solution of interest.
+  /// Box |z_j| <= variable_bound on the (reduced) decision scalars, part of
+  /// the barrier of both phases: it keeps every barrier subproblem bounded.
+  /// A certificate found with the box active is not a certificate for the
+  /// unbounded problem (the verdict layer rejects it), and a barrier optimum
+  /// with some |z_j| >= variable_bound / 2 is reported as kDualInfeasible
+  /// (objective unbounded below), so choose it well above the size of any
+  /// solution of interest.
   double variable_bound = 1e6;
   /// Constraint generation is used when the problem has more sampled LMIs
   /// than this (0: always when there are sampled LMIs; negative: never).

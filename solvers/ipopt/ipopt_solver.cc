@@ -178,6 +178,27 @@ double NextMu(double mu, int stage_iterations) {
   return 0.3 * mu;
 }
 
+/// The mu for which the stage's start w = 0 is most centred: in the scaled
+/// coordinates the Hessian there is I, so the Newton decrement of
+/// c'w / mu - log det is |c / mu + b| with b the barrier's gradient at 0
+/// (b_j = -sum_b tr Q_bj - sum_i Qs_ij), least at 1 / mu = -c'b / c'c.
+/// After a constraint-generation round phase 1 leaves the point near the
+/// previous optimum, and this starts phase 2 near the end of the path instead
+/// of at its beginning. `fallback` when c'b >= 0.
+double MostCentredMu(const ScaledStage& stage, double fallback) {
+  const StageSetup& s = stage.setup();
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(s.n);
+  for (const ipopt_internal::StageBlock& blk : s.blocks) {
+    for (Eigen::Index i = 0; i < blk.m; ++i) b -= blk.Q.row(i * blk.m + i).transpose();
+  }
+  if (s.Qs.rows() > 0) b -= s.Qs.colwise().sum().transpose();
+  const double cb = s.cost.dot(b);
+  const double cc = s.cost.squaredNorm();
+  if (!(cb < 0.0) || !(cc > 0.0)) return fallback;
+  const double mu = -cc / cb;
+  return std::isfinite(mu) && mu > 0.0 ? mu : fallback;
+}
+
 /// Predictor after a centred stage (mu_prev): the central path's tangent in
 /// the stage's scaled coordinates is dw/dmu = c / mu^2, so going to
 /// (1 - a) mu_prev moves by a d, d = -c / mu_prev; a is 0.95 of the way to
@@ -292,6 +313,7 @@ PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu
       ctx.log += "scaled stage not built at mu = " + FormatNumber(mu) + "; ";
       break;
     }
+    if (mu < 0.0) mu = MostCentredMu(stage, -mu);
     const Eigen::VectorXd w0 =
         mu_prev > 0.0 ? Predict(stage, mu_prev, &mu) : Eigen::VectorXd::Zero(nu);
     stage.ScaleCost(1.0 / mu);
@@ -499,6 +521,11 @@ SubResult IpoptSolver::Phase2(const std::vector<int>& vars, const std::vector<in
     PathShape shape;
     shape.reduced = &rp;
     shape.blocks = blocks;
+    // The box keeps every barrier subproblem bounded: without it a direction
+    // of zero cost along which the blocks grow has no centre (measured:
+    // constraint generation on a rate-bounded grid, N = 1000, whose first
+    // active set left P unbounded: Restoration_Failed at |x| ~ 1e25).
+    shape.box = o_.variable_bound;
     // A scalar in none of these blocks (constraint generation: its LMIs are
     // all inactive) has a flat barrier: with no cost it keeps its value;
     // with a cost it stays in and makes the stage fail (unbounded here).
@@ -513,8 +540,9 @@ SubResult IpoptSolver::Phase2(const std::vector<int>& vars, const std::vector<in
     for (std::size_t i = 0; i < shape.vars.size(); ++i) {
       shape.cost(static_cast<Eigen::Index>(i)) = rp.cost(shape.vars[i]);
     }
+    // mu0 < 0: the most centred mu at z1 (MostCentredMu), this as fallback.
     const PathEnd end = BarrierPath(shape, StartPoint(shape, z1, 0.0),
-                                    (1.0 + std::abs(obj0)) / std::max(1.0, total), 2e19, ctx);
+                                    -(1.0 + std::abs(obj0)) / std::max(1.0, total), 2e19, ctx);
     status = end.status;
     if (end.accepted) PathResultInto(shape, end, z1, &r);
   }
@@ -721,6 +749,12 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
     sol.dual_objective = d;
   }
   sol.status = sub.status;
+  if (sol.status == SolverStatus::kSolved && has_cost && o_.formulation == IpoptFormulation::kBarrier &&
+      sub.z.size() > 0 && sub.z.cwiseAbs().maxCoeff() >= 0.5 * o_.variable_bound) {
+    // The objective kept decreasing up to the variable box.
+    sol.status = SolverStatus::kDualInfeasible;
+    ctx.log += "the optimum lies at the variable bound (objective unbounded below); ";
+  }
   if (sol.status == SolverStatus::kSolved && free_direction_with_cost) {
     sol.status = SolverStatus::kDualInfeasible;
     ctx.log += "a scalar with nonzero cost appears in no LMI (objective unbounded); ";

@@ -27,6 +27,7 @@ bool StageNlp::Factor(const Ipopt::Number* x, bool new_x) {
   factored_ = true;
   factor_ok_ = false;
   whitened_ = false;
+  hessian_valid_ = false;
   x_ = Eigen::Map<const Eigen::VectorXd>(x, s_.n);
   if (!x_.allFinite()) return false;
   for (std::size_t b = 0; b < s_.blocks.size(); ++b) {
@@ -174,23 +175,22 @@ bool StageNlp::eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
     return true;
   }
   if (!Factor(x, new_x)) return false;
-  Whiten();
-  Eigen::MatrixXd H;
-  Hessian(&H);
+  const Eigen::MatrixXd& H = CurrentHessian();
   if (!H.allFinite()) return false;
   Ipopt::Index e = 0;
   for (Ipopt::Index r = 0; r < n; ++r) {
     for (Ipopt::Index c = 0; c <= r; ++c) values[e++] = obj_factor * H(r, c);
   }
-  // Newton decrement at x for the centring stop in the next intermediate
-  // callback (the stop lags one iteration: the returned point is one
-  // Newton step further).
-  Eigen::VectorXd g;
-  Gradient(&g);
-  Eigen::VectorXd step;
-  last_decrement_ = Step(H, g, &step) ? std::sqrt(std::max(0.0, -g.dot(step)))
-                                      : std::numeric_limits<double>::infinity();
   return true;
+}
+
+const Eigen::MatrixXd& StageNlp::CurrentHessian() {
+  if (!hessian_valid_) {
+    Whiten();
+    Hessian(&hessian_);
+    hessian_valid_ = true;
+  }
+  return hessian_;
 }
 
 void StageNlp::finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt::Number* x,
@@ -254,9 +254,18 @@ bool StageNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::
     result_.early_stop = true;
     return false;
   }
-  if (last_decrement_ <= s_.decrement_stop) {
-    result_.centred = true;
-    return false;
+  // Newton decrement at the current iterate: Ipopt's last evaluation before
+  // this callback is the gradient at the accepted point (the factors are
+  // cached for it), and eval_h at the same point reuses the Hessian.
+  if (factored_ && factor_ok_) {
+    const Eigen::MatrixXd& H = CurrentHessian();
+    Eigen::VectorXd g;
+    Gradient(&g);
+    Eigen::VectorXd step;
+    if (Step(H, g, &step) && std::sqrt(std::max(0.0, -g.dot(step))) <= s_.decrement_stop) {
+      result_.centred = true;
+      return false;
+    }
   }
   return true;
 }

@@ -107,6 +107,8 @@ class StageNlp : public Ipopt::TNLP {
   /// The whitened coefficients V_b = [vec W_j] of every block (after Factor).
   void Whiten();
   void Gradient(Eigen::VectorXd* g) const;
+  /// The Hessian at the factored point, computed once per point.
+  const Eigen::MatrixXd& CurrentHessian();
   void Hessian(Eigen::MatrixXd* H) const;
   /// Newton step -H^{-1} g; false when H is not positive definite.
   static bool Step(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, Eigen::VectorXd* step);
@@ -119,7 +121,8 @@ class StageNlp : public Ipopt::TNLP {
   bool factored_ = false;
   bool factor_ok_ = false;
   bool whitened_ = false;
-  double last_decrement_ = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd hessian_;
+  bool hessian_valid_ = false;
   double best_t_ = -std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x_;
   StageResult result_;
