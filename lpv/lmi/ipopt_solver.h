@@ -5,9 +5,14 @@
 // Formulations (solvers/ipopt/NOTES.md has what was measured and why the
 // default):
 //  - kBarrier (default): a sequence of smooth convex problems
-//    min c'z - mu sum_b log det G_b(z), mu decreasing by a factor 50, each
-//    solved by Ipopt (exact gradient and Hessian) from the previous
-//    solution; the multipliers Z_b = mu G_b^{-1} are the dual estimate.
+//    min c'z - mu sum_b log det G_b(z) - mu sum_j log(R^2 - z_j^2), each
+//    solved by Ipopt (exact gradient and Hessian) in coordinates rescaled at
+//    the previous stage's point (its Hessian is I there: the barrier
+//    Hessian's own condition, cond(G)^2, is out of double precision near
+//    optima with singular blocks), stopped by the Newton decrement, mu
+//    reduced by a predictor along the central path. The multipliers are the
+//    Newton-corrected Z_b = mu G^{-1}(G - dG)G^{-1}: exactly dual feasible,
+//    so the duality gap is known and ends the path.
 //  - kPivots: an LMI G(z) >= 0 of size m becomes the m scalar constraints
 //    d_j(G(z)) >= 0 on the pivots of G = L D L' (Gaussian elimination without
 //    pivoting). On positive definite matrices the pivots are smooth and

@@ -154,12 +154,26 @@ bool Stalled(const StageResult& r, const StageResult& previous) {
   return std::isfinite(previous.gap) && !(r.decrement < 1.0) && !r.early_stop && !r.deadline_hit;
 }
 
-/// The barrier path is done: the (exact) duality gap of the corrected duals
-/// is below tol relative, or mu is so small that even the bound mu * sum m_b
-/// is far below it (the gap could not be computed).
-bool PathDone(const StageResult& r, double mu, double total, double tol, double objective) {
+/// The barrier path is done: the duality gap (ProblemGap) is below tol
+/// relative, or mu is so small that even the bound mu * sum m_b is far below
+/// it (the gap could not be computed).
+bool PathDone(double gap, double mu, double total, double tol, double objective) {
   const double scale = tol * (1.0 + std::abs(objective));
-  return r.gap <= scale || mu * total < 1e-3 * scale;
+  return gap <= scale || mu * total < 1e-3 * scale;
+}
+
+/// A bound on the duality gap of the LMI problem over the box (not of the
+/// boxed barrier problem) at a stage's end. The blocks' duals alone satisfy
+/// the dual equations up to r = u_lo - u_hi (the box multipliers), so for
+/// every feasible z* in the box c'z* >= -<F_0, Z> - r'z* >= -<F_0, Z> -
+/// box |r|_1, and c'z - that <= sum <G_b, Z_b> - r'z + box |r|_1. With the
+/// box inactive the last two terms are about 2 mu sum |z_j| / box, far below
+/// the box's own share mu * 2 n of the barrier problem's gap (a stage).
+double ProblemGap(const PathShape& shape, const StageResult& r, const BarrierPoint& p) {
+  if (!(shape.box < 1e19) || p.box_lower.size() == 0) return r.gap;
+  const Eigen::VectorXd res = p.box_lower - p.box_upper;
+  const Eigen::Index nv = res.size();
+  return r.gap - r.gap_scalars - res.dot(p.u.head(nv)) + shape.box * res.cwiseAbs().sum();
 }
 
 
@@ -339,6 +353,7 @@ PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu
     if (!r.have_final) break;
     // Back to the units of c'w - mu log det.
     r.gap *= mu;
+    r.gap_scalars *= mu;
     for (Eigen::MatrixXd& Z : r.Z) Z *= mu;
     r.zs *= mu;
     if (ctx.options->verbose) {
@@ -359,13 +374,14 @@ PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu
     end.status = Ipopt::Solve_Succeeded;
     mu_prev = mu;
     double objective = shape.cost.dot(end.point.u);
+    const double gap = ProblemGap(shape, r, end.point);
     if (shape.with_t) {
       // max t <= t + gap: once that is negative the corrected duals are
       // already an infeasibility certificate (verified by lpv/lmi/verdict.h).
-      if (end.point.u(nu - 1) + r.gap < 0.0) break;
+      if (end.point.u(nu - 1) + gap < 0.0) break;
       objective = end.point.u(nu - 1);
     }
-    if (PathDone(r, mu, total, tol, objective)) break;
+    if (PathDone(gap, mu, total, tol, objective)) break;
     mu = mu_next;
   }
   return end;

@@ -233,7 +233,8 @@ void StageNlp::finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt:
       const Eigen::VectorXd ds = s_.Qs * step;
       const Eigen::VectorXd r = ds.cwiseQuotient(slack_);
       result_.zs = (Eigen::VectorXd::Ones(r.size()) - r).cwiseQuotient(slack_);
-      gap += (1.0 - r.array()).sum();
+      result_.gap_scalars = (1.0 - r.array()).sum();
+      gap += result_.gap_scalars;
     } else {
       result_.zs = slack_.cwiseInverse();
     }

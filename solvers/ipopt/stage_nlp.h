@@ -59,6 +59,8 @@ struct StageResult {
   double decrement = std::numeric_limits<double>::quiet_NaN();
   /// sum <Ghat_b, Zhat_b> + sum s_i zs_i; +inf unless decrement < 1.
   double gap = std::numeric_limits<double>::infinity();
+  /// The scalar blocks' part of gap, sum s_i zs_i.
+  double gap_scalars = 0.0;
   bool centred = false;
   bool early_stop = false;
   bool deadline_hit = false;
