@@ -49,7 +49,8 @@ const char* IpoptFormulationName(IpoptFormulation f);
 struct IpoptBackendOptions {
   IpoptFormulation formulation = IpoptFormulation::kBarrier;
   /// Box |z_j| <= variable_bound on the (reduced) decision scalars, part of
-  /// the barrier of both phases: it keeps every barrier subproblem bounded.
+  /// the barrier of phase 1, and of phase 2 when its path without the box
+  /// fails (an unbounded direction): it keeps the barrier subproblems bounded.
   /// A certificate found with the box active is not a certificate for the
   /// unbounded problem (the verdict layer rejects it), and a barrier optimum
   /// with some |z_j| >= variable_bound / 2 is reported as kDualInfeasible

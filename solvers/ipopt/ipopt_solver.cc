@@ -71,8 +71,9 @@ const char* IpoptStatusText(int status) {
 /// Every Ipopt application status mapped to the library's status. The NLPs
 /// posed here are always feasible (phase 1) or start strictly feasible
 /// (phase 2), so Ipopt's "infeasible" and restoration failures are numerical
-/// failures, never statements about the LMI; diverging iterates in phase 2
-/// (no box) mean the objective is unbounded below.
+/// failures, never statements about the LMI; diverging iterates (possible
+/// only in the pivot formulation's phase 2, which has no box) mean the
+/// objective is unbounded below.
 SolverStatus MapIpoptStatus(int status) {
   switch (status) {
     case Ipopt::Solve_Succeeded:
@@ -125,12 +126,10 @@ struct SolveContext {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
 };
 
-/// Ipopt tolerance of one barrier subproblem (centering). The gradient
-/// c - mu tr(G^{-1} G_k) is computed with a roundoff of about
-/// eps * cond(G) ~ 1e-16 / mu relative: asking for much less than 1e-6 makes
-/// the late subproblems stall at the roundoff floor (measured: 1e-9 stalled at
-/// a dual infeasibility of 2e-5 with 1e-7 step lengths). The duality gap
-/// bound mu * sum m_b, not the centering accuracy, sets the final accuracy.
+/// Ipopt's own tolerance in a barrier stage: a fallback, the stage normally
+/// ends by the Newton-decrement test (kDecrementStop). In the scaled
+/// coordinates the gradient is of the size of the decrement, so 1e-6 is far
+/// inside the decrement test; the duality gap, not this, sets the accuracy.
 constexpr double kCenteringTolerance = 1e-6;
 
 /// A barrier subproblem is centred enough once the Newton decrement of
@@ -155,11 +154,9 @@ bool Stalled(const StageResult& r, const StageResult& previous) {
 }
 
 /// The barrier path is done: the duality gap (ProblemGap) is below tol
-/// relative, or mu is so small that even the bound mu * sum m_b is far below
-/// it (the gap could not be computed).
-bool PathDone(double gap, double mu, double total, double tol, double objective) {
-  const double scale = tol * (1.0 + std::abs(objective));
-  return gap <= scale || mu * total < 1e-3 * scale;
+/// relative.
+bool PathDone(double gap, double tol, double objective) {
+  return gap <= tol * (1.0 + std::abs(objective));
 }
 
 /// A bound on the duality gap of the LMI problem over the box (not of the
@@ -177,20 +174,6 @@ double ProblemGap(const PathShape& shape, const StageResult& r, const BarrierPoi
 }
 
 
-
-/// Barrier weight of the next subproblem, from the Ipopt iterations the last
-/// one took (a long-step rule that adapts to the problem). A fixed factor
-/// was measured first on random common-Lyapunov margin problems: with
-/// n = 4..8, N = 10..100, 0.1 took 81-292 Ipopt iterations, 0.05 63-322,
-/// 0.02 57-356 and the least time; but with N = 200 blocks one-shot 0.02
-/// needed 255 and 161 iterations to recentre after the first two reductions
-/// (the Newton decrement after a reduction grows with sum m_b). Reducing fast
-/// while recentring is cheap and slowly when it is not keeps both cases low.
-double NextMu(double mu, int stage_iterations) {
-  if (stage_iterations <= 8) return 0.02 * mu;
-  if (stage_iterations <= 20) return 0.1 * mu;
-  return 0.3 * mu;
-}
 
 /// The mu for which the stage's start w = 0 is most centred: in the scaled
 /// coordinates the Hessian there is I, so the Newton decrement of
@@ -219,7 +202,9 @@ double MostCentredMu(const ScaledStage& stage, double fallback) {
 /// the boundary (at most 0.99) and the next mu is mu_prev (1 - a)^3, at
 /// least 1e-3 mu_prev (Mehrotra's cube). Measured on nine common/rate cases
 /// (n = 4..16): 688 -> 574 Ipopt iterations; common n = 12, N = 100: 461 ->
-/// 295; against NextMu alone. Returns the start w and sets *mu.
+/// 295; against the earlier rule (mu x 0.02 after a stage of <= 8 Ipopt
+/// iterations, x 0.1 after <= 20, else x 0.3, from w = 0). Returns the
+/// start w and sets *mu.
 Eigen::VectorXd Predict(const ScaledStage& stage, double mu_prev, double* mu) {
   const Eigen::VectorXd d = -stage.setup().cost / mu_prev;
   const double a = std::min(0.99, 0.95 * stage.MaxStep(d));
@@ -307,7 +292,7 @@ struct PathEnd {
 };
 
 /// The barrier path over `shape` from `start`: stages in coordinates scaled
-/// at each stage's base point (scaled_stage.h), mu from mu0 down by NextMu,
+/// at each stage's base point (scaled_stage.h), mu from mu0 down by Predict,
 /// until the duality gap is below tol (PathDone), phase 1 stops early
 /// (t >= stop_t, or t + gap < 0), the path stalls, Ipopt fails, or the
 /// deadline passes.
@@ -347,7 +332,6 @@ PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu
     int iterations = 0;
     const int app_status = OptimizeTnlp(Ipopt::SmartPtr<Ipopt::TNLP>(nlp), kCenteringTolerance,
                                         ctx, &iterations);
-    const double mu_next = NextMu(mu, iterations);
     StageResult r = nlp->result();
     end.status = app_status;
     if (!r.have_final) break;
@@ -368,6 +352,13 @@ PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu
       break;
     }
     end.point = stage.Advance(end.point, r.w, r.Z, r.zs);
+    if (!r.duals_exact) {
+      // mu G^{-1} does not satisfy the dual equations: the next stage's cost
+      // must not be taken from it.
+      end.point.Z.clear();
+      end.point.box_lower.resize(0);
+      end.point.box_upper.resize(0);
+    }
     end.last = r;
     end.accepted = true;
     if (r.early_stop || r.deadline_hit || !StageOk(app_status, r)) break;
@@ -381,8 +372,14 @@ PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu
       if (end.point.u(nu - 1) + gap < 0.0) break;
       objective = end.point.u(nu - 1);
     }
-    if (PathDone(gap, mu, total, tol, objective)) break;
-    mu = mu_next;
+    if (PathDone(gap, tol, objective)) break;
+    if (!std::isfinite(gap) && mu * total < 1e-3 * tol * (1.0 + std::abs(objective))) {
+      // mu is far below where the gap should have closed, and it is still
+      // unknown (the stages end with decrement >= 1): no optimum to claim.
+      end.status = Ipopt::Search_Direction_Becomes_Too_Small;
+      ctx.log += "barrier path exhausted at mu = " + FormatNumber(mu) + " without a known gap; ";
+      break;
+    }
   }
   return end;
 }
@@ -451,7 +448,8 @@ SubResult IpoptSolver::Phase1(const std::vector<int>& vars, const std::vector<in
                               const Eigen::VectorXd& z0, double stop_t, SolveContext& ctx,
                               double* t_out) const {
   const ReducedProblem& rp = *ctx.reduced;
-  Eigen::VectorXd zs = z0.cwiseMax(-o_.variable_bound).cwiseMin(o_.variable_bound);
+  // Strictly inside the box (the barrier needs a positive slack).
+  Eigen::VectorXd zs = z0.cwiseMax(-0.9 * o_.variable_bound).cwiseMin(0.9 * o_.variable_bound);
   double lam = std::numeric_limits<double>::infinity();
   for (int b : blocks) lam = std::min(lam, MinEigenvalue(rp, b, zs));
   SubResult sub;
@@ -479,10 +477,13 @@ SubResult IpoptSolver::Phase1(const std::vector<int>& vars, const std::vector<in
   const double tol = ctx.options->tolerance;
   NlpResult r;
   int status = Ipopt::Internal_Error;
+  // Pivots: a converged t* < 0; barrier: t + gap < 0 (the gap is known).
+  bool infeasible = false;
   if (o_.formulation == IpoptFormulation::kPivots) {
     const CallOutcome c = RunIpopt(s, tol, ctx);
     r = c.result;
     status = c.app_status;
+    infeasible = r.t < 0.0;
   } else {
     // Barrier path from mu = 1 (BarrierPath).
     PathShape shape;
@@ -495,7 +496,10 @@ SubResult IpoptSolver::Phase1(const std::vector<int>& vars, const std::vector<in
     shape.cost(shape.cost.size() - 1) = -1.0;
     const PathEnd end = BarrierPath(shape, StartPoint(shape, zs, s.t_start), 1.0, stop_t, ctx);
     status = end.status;
-    if (end.accepted) PathResultInto(shape, end, zs, &r);
+    if (end.accepted) {
+      PathResultInto(shape, end, zs, &r);
+      infeasible = r.t + ProblemGap(shape, end.last, end.point) < 0.0;
+    }
   }
   sub.z = r.have_final ? r.z : zs;
   sub.duals = r.duals;
@@ -507,7 +511,9 @@ SubResult IpoptSolver::Phase1(const std::vector<int>& vars, const std::vector<in
   } else {
     sub.status = MapIpoptStatus(status);
     if (sub.status == SolverStatus::kDualInfeasible) sub.status = SolverStatus::kNumericalFailure;
-    if (sub.status == SolverStatus::kSolved && r.t < 0.0) sub.phase1_infeasible = true;
+    // Converged with t* < 0 but t + gap >= 0 (t* within the gap of 0):
+    // neither verdict; SolveBlocks reports that.
+    if (sub.status == SolverStatus::kSolved && infeasible) sub.phase1_infeasible = true;
   }
   ctx.log += std::string("phase 1: ") + (r.early_stop ? "stopped at t = " : "t* = ") +
              FormatNumber(r.t) + " (" + IpoptStatusText(status) + "); ";
@@ -537,11 +543,6 @@ SubResult IpoptSolver::Phase2(const std::vector<int>& vars, const std::vector<in
     PathShape shape;
     shape.reduced = &rp;
     shape.blocks = blocks;
-    // The box keeps every barrier subproblem bounded: without it a direction
-    // of zero cost along which the blocks grow has no centre (measured:
-    // constraint generation on a rate-bounded grid, N = 1000, whose first
-    // active set left P unbounded: Restoration_Failed at |x| ~ 1e25).
-    shape.box = o_.variable_bound;
     // A scalar in none of these blocks (constraint generation: its LMIs are
     // all inactive) has a flat barrier: with no cost it keeps its value;
     // with a cost it stays in and makes the stage fail (unbounded here).
@@ -557,8 +558,23 @@ SubResult IpoptSolver::Phase2(const std::vector<int>& vars, const std::vector<in
       shape.cost(static_cast<Eigen::Index>(i)) = rp.cost(shape.vars[i]);
     }
     // mu0 < 0: the most centred mu at z1 (MostCentredMu), this as fallback.
-    const PathEnd end = BarrierPath(shape, StartPoint(shape, z1, 0.0),
-                                    -(1.0 + std::abs(obj0)) / std::max(1.0, total), 2e19, ctx);
+    const double mu0 = -(1.0 + std::abs(obj0)) / std::max(1.0, total);
+    PathEnd end = BarrierPath(shape, StartPoint(shape, z1, 0.0), mu0, 2e19, ctx);
+    if (end.status != Ipopt::Solve_Succeeded && !(end.accepted && end.last.deadline_hit)) {
+      // Without a box a direction of zero cost along which the blocks grow
+      // leaves a barrier subproblem without a centre (constraint generation
+      // on the rate grid, N = 1000: the first active set left P unbounded,
+      // Restoration_Failed at |x| ~ 1e25), and an unbounded objective
+      // diverges. Again with the box |z_j| <= variable_bound in the barrier.
+      // Not always: with the box the path tends to the analytic centre of an
+      // unbounded optimal face within the box, |z| ~ bound / 2, which on
+      // constraint-generation subsets violates many inactive LMIs (rate
+      // n = 16, N = 100: 69 instead of 33 LMIs active, 42 s instead of 7 s).
+      ctx.log += "phase 2 without a box: " + std::string(IpoptStatusText(end.status)) +
+                 "; again with the box; ";
+      shape.box = o_.variable_bound;
+      end = BarrierPath(shape, StartPoint(shape, z1, 0.0), mu0, 2e19, ctx);
+    }
     status = end.status;
     if (end.accepted) PathResultInto(shape, end, z1, &r);
   }
@@ -737,10 +753,12 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
           (has_cost ? options.tolerance : 0.0) * std::max(1.0, rb.constant.cwiseAbs().maxCoeff());
       if (!(lam > (has_cost ? -tol_b : 0.0))) violated.emplace_back(lam, b);
     }
-    ctx.log += "round " + std::to_string(rounds) + ": " + std::to_string(active.size()) +
-               " active, " + std::to_string(violated.size()) + " violated; ";
-    if (violated.empty()) break;
     std::sort(violated.begin(), violated.end());
+    ctx.log += "round " + std::to_string(rounds) + ": " + std::to_string(active.size()) +
+               " active, " + std::to_string(violated.size()) + " violated" +
+               (violated.empty() ? std::string() : " (least eigenvalue " + FormatNumber(violated[0].first) + ")") +
+               "; ";
+    if (violated.empty()) break;
     const std::size_t add = std::min(violated.size(), static_cast<std::size_t>(batch_size));
     for (std::size_t i = 0; i < add; ++i) {
       in_active[static_cast<std::size_t>(violated[i].second)] = 1;

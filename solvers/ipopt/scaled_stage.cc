@@ -122,7 +122,16 @@ bool ScaledStage::Build(const PathShape& shape, const BarrierPoint& base) {
         y(r0++) = slack_hi_(i) * base.box_upper(i);
       }
     }
-    setup_.cost = Q.transpose() * y;
+    // y must satisfy the dual equations c = V'y to roundoff (relative to
+    // |V|'|y|); otherwise Q'y would be the cost of another problem.
+    const double residual = (V.transpose() * y - shape.cost).norm();
+    const double size =
+        shape.cost.norm() + (V.cwiseAbs().transpose() * y.cwiseAbs()).norm();
+    if (residual <= 1e-8 * size) {
+      setup_.cost = Q.transpose() * y;
+    } else {
+      setup_.cost = R_.transpose().triangularView<Eigen::Lower>().solve(shape.cost);
+    }
   } else {
     setup_.cost = R_.transpose().triangularView<Eigen::Lower>().solve(shape.cost);
   }

@@ -7,7 +7,7 @@
 // LDL' of H) lose every digit. A stage therefore works in coordinates w with
 // u = u_k + R^{-1} w, V = Q R (thin QR): the blocks become
 //   Ghat_b(w) = I + sum_j w_j Q_bj,  G_b = C_b Ghat_b C_b',
-// whose Hessian at w = 0 is mu I, and whose data Q_bj are computed from the
+// whose barrier Hessian at w = 0 is I, and whose data Q_bj are computed from the
 // orthonormal Q, not by combining the original coefficients with the
 // ill-conditioned R^{-1}. The cost in w is R^{-T} c, computed as Q' y from
 // dual-feasible multipliers y of the previous stage when there are some

@@ -197,6 +197,8 @@ void StageNlp::finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt:
                                  const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
                                  const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
                                  const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) {
+  // A point with t >= stop_t may have been evaluated after the last callback.
+  if (s_.t_direction.size() == s_.n && best_t_ >= s_.stop_t) result_.early_stop = true;
   const Ipopt::Number* xs = x;
   if (result_.early_stop && best_x_.size() == s_.n) xs = best_x_.data();
   if (!Factor(xs, true)) return;  // the iterates are inside; x is one of them
@@ -239,7 +241,11 @@ void StageNlp::finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt:
       result_.zs = slack_.cwiseInverse();
     }
   }
+  result_.duals_exact = have_step;
   if (have_step && result_.decrement < 1.0 && std::isfinite(gap)) result_.gap = gap;
+  // The centring stop saw the last factored point; Ipopt may return another
+  // (after a watchdog restore): the flag holds only if x itself is centred.
+  result_.centred = result_.centred && result_.decrement <= s_.decrement_stop;
 }
 
 bool StageNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number,

@@ -61,6 +61,10 @@ struct StageResult {
   double gap = std::numeric_limits<double>::infinity();
   /// The scalar blocks' part of gap, sum s_i zs_i.
   double gap_scalars = 0.0;
+  /// Z and zs are the Newton-corrected multipliers (the Newton step at w was
+  /// computed); otherwise they are the central-path estimate Ghat^{-1},
+  /// which does not satisfy the dual equations.
+  bool duals_exact = false;
   bool centred = false;
   bool early_stop = false;
   bool deadline_hit = false;

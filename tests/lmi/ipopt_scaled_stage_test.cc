@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <numeric>
 #include <vector>
 
@@ -164,6 +165,38 @@ TEST(IpoptScaledStageTest, CorrectedDualsSatisfyTheOriginalDualEquations) {
   }
   residual.head(nv) += -next.box_lower + next.box_upper;
   EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-10) << residual.transpose();
+  // The stage's gap is sum <G_b, Z_b> + the box's <s, u> at the new point.
+  ASSERT_TRUE(r.duals_exact);
+  double gap = 0.0;
+  for (std::size_t b = 0; b < f.rp.blocks.size(); ++b) gap += next.G[b].cwiseProduct(next.Z[b]).sum();
+  const VectorXd z = next.u.head(nv);
+  gap += ((f.shape.box - z.array()) * next.box_lower.array()).sum() +
+         ((f.shape.box + z.array()) * next.box_upper.array()).sum();
+  if (std::isfinite(r.gap)) {
+    EXPECT_NEAR(gap, r.gap, 1e-10 * std::abs(r.gap));
+  }
+}
+
+// The second stage takes its cost as Q'y from the first stage's corrected
+// duals (c = V'y): it must equal R^{-T} c computed directly (this problem is
+// well conditioned, so the direct form is accurate here).
+TEST(IpoptScaledStageTest, CostFromDualsEqualsTheDirectCost) {
+  Fixture f = MakeFixture();
+  ScaledStage first;
+  ASSERT_TRUE(first.Build(f.shape, f.base));
+  const Eigen::Index n = first.setup().n;
+  StageNlp nlp(first.setup());
+  const VectorXd w = VectorXd::LinSpaced(n, -0.02, 0.03);
+  nlp.finalize_solution(Ipopt::SUCCESS, static_cast<Ipopt::Index>(n), w.data(), nullptr, nullptr,
+                        0, nullptr, nullptr, 0.0, nullptr, nullptr);
+  const StageResult& r = nlp.result();
+  ASSERT_TRUE(r.have_final && r.duals_exact);
+  const BarrierPoint next = first.Advance(f.base, r.w, r.Z, r.zs);
+  ScaledStage second;
+  ASSERT_TRUE(second.Build(f.shape, next));
+  const VectorXd direct = second.StepTranspose(f.shape.cost);
+  EXPECT_LT((second.setup().cost - direct).norm(), 1e-8 * direct.norm())
+      << "from duals " << second.setup().cost.transpose() << "\ndirect " << direct.transpose();
 }
 
 }  // namespace
