@@ -213,9 +213,10 @@ Eigen::VectorXd Predict(const ScaledStage& stage, double mu_prev, double* mu) {
 }
 
 /// Runs Ipopt on `nlp` with tolerance tol within the solve's iteration
-/// budget; the Ipopt status, and the iterations in *iterations.
+/// budget (and at most `cap` iterations); the Ipopt status, and the
+/// iterations in *iterations.
 int OptimizeTnlp(const Ipopt::SmartPtr<Ipopt::TNLP>& nlp, double tol, SolveContext& ctx,
-                 int* iterations) {
+                 int* iterations, int cap = std::numeric_limits<int>::max()) {
   *iterations = 0;
   if (Ipopt::IsNull(ctx.app)) {
     ctx.app = IpoptApplicationFactory();
@@ -240,7 +241,7 @@ int OptimizeTnlp(const Ipopt::SmartPtr<Ipopt::TNLP>& nlp, double tol, SolveConte
   Ipopt::OptionsList& o = *ctx.app->Options();
   o.SetNumericValue("tol", tol);
   o.SetNumericValue("acceptable_tol", std::max(100.0 * tol, 1e-6));
-  const int remaining = std::max(1, ctx.options->max_iterations - ctx.iterations);
+  const int remaining = std::max(1, std::min(cap, ctx.options->max_iterations - ctx.iterations));
   o.SetIntegerValue("max_iter", remaining);
   const int status = static_cast<int>(ctx.app->OptimizeTNLP(nlp));
   if (Ipopt::IsValid(ctx.app->Statistics())) {
@@ -297,7 +298,8 @@ struct PathEnd {
 /// (t >= stop_t, or t + gap < 0), the path stalls, Ipopt fails, or the
 /// deadline passes.
 PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu0,
-                    double stop_t, SolveContext& ctx) {
+                    double stop_t, SolveContext& ctx,
+                    int stage_cap = std::numeric_limits<int>::max()) {
   const ReducedProblem& rp = *shape.reduced;
   const double tol = ctx.options->tolerance;
   const double total = SumOfBlockSizes(rp, shape.blocks);
@@ -331,7 +333,7 @@ PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu
     Ipopt::SmartPtr<StageNlp> nlp = new StageNlp(std::move(setup));
     int iterations = 0;
     const int app_status = OptimizeTnlp(Ipopt::SmartPtr<Ipopt::TNLP>(nlp), kCenteringTolerance,
-                                        ctx, &iterations);
+                                        ctx, &iterations, stage_cap);
     StageResult r = nlp->result();
     end.status = app_status;
     if (!r.have_final) break;
@@ -559,8 +561,12 @@ SubResult IpoptSolver::Phase2(const std::vector<int>& vars, const std::vector<in
     }
     // mu0 < 0: the most centred mu at z1 (MostCentredMu), this as fallback.
     const double mu0 = -(1.0 + std::abs(obj0)) / std::max(1.0, total);
-    PathEnd end = BarrierPath(shape, StartPoint(shape, z1, 0.0), mu0, 2e19, ctx);
-    if (end.status != Ipopt::Solve_Succeeded && !(end.accepted && end.last.deadline_hit)) {
+    // Without the box an unbounded direction makes a stage run on without
+    // converging (rate n = 8, N = 1000: the whole 2000-iteration budget went
+    // into it); stages take 4-20 iterations, so 150 bounds that attempt.
+    PathEnd end = BarrierPath(shape, StartPoint(shape, z1, 0.0), mu0, 2e19, ctx, 150);
+    if (end.status != Ipopt::Solve_Succeeded && !(end.accepted && end.last.deadline_hit) &&
+        ctx.iterations < ctx.options->max_iterations) {
       // Without a box a direction of zero cost along which the blocks grow
       // leaves a barrier subproblem without a centre (constraint generation
       // on the rate grid, N = 1000: the first active set left P unbounded,
