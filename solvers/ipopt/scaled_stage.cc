@@ -7,16 +7,6 @@
 #include <cmath>
 
 namespace lpv::ipopt_internal {
-namespace {
-
-/// The symmetric m x m matrix whose column-major entries are v.
-Eigen::MatrixXd Unvec(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index m) {
-  const Eigen::Map<const Eigen::MatrixXd> M(v.data(), m, m);
-  return 0.5 * (M + M.transpose());
-}
-
-}  // namespace
-
 bool ScaledStage::Build(const PathShape& shape, const BarrierPoint& base) {
   shape_ = &shape;
   const ReducedProblem& rp = *shape.reduced;
@@ -145,7 +135,7 @@ Eigen::VectorXd ScaledStage::Step(const Eigen::VectorXd& w) const {
 double ScaledStage::MaxStep(const Eigen::VectorXd& d) const {
   double worst = 0.0;  // max over blocks of -lambda_min(mat(Q_b d))
   for (const StageBlock& blk : setup_.blocks) {
-    const Eigen::MatrixXd D = Unvec(blk.Q * d, blk.m);
+    const Eigen::MatrixXd D = SymmetricOf(blk.Q * d, blk.m);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(D, Eigen::EigenvaluesOnly);
     worst = std::max(worst, -eig.eigenvalues()(0));
   }
@@ -167,7 +157,7 @@ BarrierPoint ScaledStage::Advance(const BarrierPoint& base, const Eigen::VectorX
   next.Z.resize(nb);
   for (std::size_t bi = 0; bi < nb; ++bi) {
     const StageBlock& blk = setup_.blocks[bi];
-    Eigen::MatrixXd Ghat = Unvec(blk.Q * w, blk.m);
+    Eigen::MatrixXd Ghat = SymmetricOf(blk.Q * w, blk.m);
     Ghat.diagonal().array() += 1.0;
     const Eigen::MatrixXd G = C_[bi] * Ghat * C_[bi].transpose();
     next.G[bi] = 0.5 * (G + G.transpose());

@@ -7,15 +7,11 @@
 #include <utility>
 
 namespace lpv::ipopt_internal {
-namespace {
 
-/// mat(v) for v of length m^2, symmetrised.
-Eigen::MatrixXd SymmetricOf(const Eigen::VectorXd& v, Eigen::Index m) {
+Eigen::MatrixXd SymmetricOf(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index m) {
   const Eigen::Map<const Eigen::MatrixXd> M(v.data(), m, m);
   return 0.5 * (M + M.transpose());
 }
-
-}  // namespace
 
 StageNlp::StageNlp(StageSetup setup) : s_(std::move(setup)) {
   L_.resize(s_.blocks.size());

@@ -23,6 +23,9 @@
 
 namespace lpv::ipopt_internal {
 
+/// mat(v) for v of length m^2 (column-major), symmetrised.
+Eigen::MatrixXd SymmetricOf(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index m);
+
 struct StageBlock {
   Eigen::Index m = 0;
   Eigen::MatrixXd Q;  ///< m^2 x n

@@ -68,6 +68,22 @@ MatrixXd BlockAt(const Fixture& f, std::size_t b, const VectorXd& u) {
   return G;
 }
 
+/// The stage Hessian's lower triangle (row-major) at w, obj_factor 1.
+std::vector<double> HessianAt(StageNlp& nlp, const VectorXd& w) {
+  const Ipopt::Index n = static_cast<Ipopt::Index>(w.size());
+  const Ipopt::Index nnz = n * (n + 1) / 2;
+  std::vector<double> h(static_cast<std::size_t>(nnz));
+  EXPECT_TRUE(nlp.eval_h(n, w.data(), true, 1.0, 0, nullptr, false, nnz, nullptr, nullptr, h.data()));
+  return h;
+}
+
+/// What the stage returns at w (finalize computes the Newton step, duals, gap).
+const StageResult& FinalizeAt(StageNlp& nlp, const VectorXd& w) {
+  nlp.finalize_solution(Ipopt::SUCCESS, static_cast<Ipopt::Index>(w.size()), w.data(), nullptr,
+                        nullptr, 0, nullptr, nullptr, 0.0, nullptr, nullptr);
+  return nlp.result();
+}
+
 TEST(IpoptScaledStageTest, AdvanceMatchesTheOriginalBlocksAndTheHessianIsIdentityAtTheBase) {
   Fixture f = MakeFixture();
   ScaledStage stage;
@@ -88,11 +104,7 @@ TEST(IpoptScaledStageTest, AdvanceMatchesTheOriginalBlocksAndTheHessianIsIdentit
   }
   // The stage Hessian at w = 0 (obj_factor 1) is the identity.
   StageNlp nlp(s);
-  const Ipopt::Index nnz = static_cast<Ipopt::Index>(n * (n + 1) / 2);
-  std::vector<double> h(static_cast<std::size_t>(nnz));
-  const VectorXd zero = VectorXd::Zero(n);
-  ASSERT_TRUE(nlp.eval_h(static_cast<Ipopt::Index>(n), zero.data(), true, 1.0, 0, nullptr, false,
-                         nnz, nullptr, nullptr, h.data()));
+  const std::vector<double> h = HessianAt(nlp, VectorXd::Zero(n));
   std::size_t e = 0;
   for (Eigen::Index r = 0; r < n; ++r) {
     for (Eigen::Index c = 0; c <= r; ++c) EXPECT_NEAR(h[e++], r == c ? 1.0 : 0.0, 1e-10);
@@ -118,10 +130,7 @@ TEST(IpoptScaledStageTest, DerivativesMatchFiniteDifferences) {
     return g;
   };
   const VectorXd g = gradient(w);
-  const Ipopt::Index nnz = static_cast<Ipopt::Index>(n * (n + 1) / 2);
-  std::vector<double> h(static_cast<std::size_t>(nnz));
-  ASSERT_TRUE(nlp.eval_h(static_cast<Ipopt::Index>(n), w.data(), true, 1.0, 0, nullptr, false,
-                         nnz, nullptr, nullptr, h.data()));
+  const std::vector<double> h = HessianAt(nlp, w);
   const double step = 1e-6;
   for (Eigen::Index j = 0; j < n; ++j) {
     VectorXd wp = w, wm = w;
@@ -149,9 +158,7 @@ TEST(IpoptScaledStageTest, CorrectedDualsSatisfyTheOriginalDualEquations) {
   StageNlp nlp(s);
   // Any interior point: finalize computes the Newton step and the duals.
   const VectorXd w = VectorXd::LinSpaced(n, -0.02, 0.03);
-  nlp.finalize_solution(Ipopt::SUCCESS, static_cast<Ipopt::Index>(n), w.data(), nullptr, nullptr,
-                        0, nullptr, nullptr, 0.0, nullptr, nullptr);
-  const StageResult& r = nlp.result();
+  const StageResult& r = FinalizeAt(nlp, w);
   ASSERT_TRUE(r.have_final);
   const BarrierPoint next = stage.Advance(f.base, r.w, r.Z, r.zs);
   const Eigen::Index nv = f.rp.num_reduced;
@@ -187,9 +194,7 @@ TEST(IpoptScaledStageTest, CostFromDualsEqualsTheDirectCost) {
   const Eigen::Index n = first.setup().n;
   StageNlp nlp(first.setup());
   const VectorXd w = VectorXd::LinSpaced(n, -0.02, 0.03);
-  nlp.finalize_solution(Ipopt::SUCCESS, static_cast<Ipopt::Index>(n), w.data(), nullptr, nullptr,
-                        0, nullptr, nullptr, 0.0, nullptr, nullptr);
-  const StageResult& r = nlp.result();
+  const StageResult& r = FinalizeAt(nlp, w);
   ASSERT_TRUE(r.have_final && r.duals_exact);
   const BarrierPoint next = first.Advance(f.base, r.w, r.Z, r.zs);
   ScaledStage second;
