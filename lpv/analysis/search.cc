@@ -11,18 +11,6 @@ namespace lpv {
 
 namespace {
 
-ParameterSet WithRate(const ParameterSet& parameters, int only, double nu) {
-  std::vector<Parameter> list;
-  for (std::size_t j = 0; j < parameters.size(); ++j) {
-    const Parameter& p = parameters[j];
-    const bool change = only < 0 || static_cast<std::size_t>(only) == j;
-    const RateBound rate = !change ? p.rate() : (nu == 0.0 ? RateBound::Zero() : RateBound::Symmetric(nu));
-    list.emplace_back(p.name(), p.unit(), p.min(), p.max(), p.nominal(), rate,
-                      p.has_grid() ? p.grid() : std::vector<double>{});
-  }
-  return ParameterSet(std::move(list));
-}
-
 ParameterSet WithRange(const ParameterSet& parameters, std::size_t index, double s) {
   std::vector<Parameter> list;
   for (std::size_t j = 0; j < parameters.size(); ++j) {
@@ -223,7 +211,7 @@ SearchResult Search(const MatrixFunction& A, const ParameterSet& parameters, Lmi
         once.max_evaluations = 1;
         result = BracketSearch(
             [&](double nu) {
-              return Certify(A, WithRate(parameters, only, nu), solver, options.certify, vertex_convexity);
+              return Certify(A, WithSymmetricRate(parameters, only, nu), solver, options.certify, vertex_convexity);
             },
             start, 0.0, options.upper_limit, once);
         result.rate_independent = true;
@@ -241,7 +229,7 @@ SearchResult Search(const MatrixFunction& A, const ParameterSet& parameters, Lmi
                                  [&](double nu, const LmiSolution* warm) {
                                    CertifyOptions o = options.certify;
                                    o.solve.warm_start = warm;
-                                   return Certify(A, WithRate(parameters, only, nu), solver, o, vertex_convexity);
+                                   return Certify(A, WithSymmetricRate(parameters, only, nu), solver, o, vertex_convexity);
                                  },
                                  options.warm_start),
                              start, 0.0, options.upper_limit, options);

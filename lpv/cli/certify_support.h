@@ -37,6 +37,9 @@ std::unique_ptr<LmiSolver> MakeNamedSolver(const std::string& name);
 /// `lpv certify lesson ...` (certify_lesson.cc), given the parsed options.
 int RunCertifyLesson(const ParsedOptions& parsed, const Args& args);
 
+/// `lpv synthesize lesson ...` (synthesize_lesson.cc), given the parsed options.
+int RunSynthesizeLesson(const ParsedOptions& parsed);
+
 /// The multi-line report of `lpv certify`.
 void PrintCertifyReport(std::ostream& out, const std::string& name, const CertifyReport& report,
                         double decay);

@@ -56,6 +56,9 @@ int RunCampaignCommand(const Args& args);
 /// `lpv synthesize FILE ...` (synthesize_command.cc).
 int RunSynthesize(const Args& args);
 
+/// `lpv interpolate FILE --table T ...` (interpolate_command.cc).
+int RunInterpolate(const Args& args);
+
 }  // namespace lpv::cli
 
 #endif  // LPV_CLI_COMMANDS_H_

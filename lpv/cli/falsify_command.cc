@@ -1,9 +1,11 @@
-// `lpv falsify FILE [--rate NU] [--horizon T] [--waypoints K] [--starts N]
-//  [--seed S] [--csv FILE] [--json]`: searches the admissible schedules of an
-// lpv-problem/1 file (inside its parameter set, within its rate bounds or
-// |rate| <= NU for every parameter or polytope weight) for one along which
-// x' = A(rho(t)) x grows (lpv::FalsifyModel: optimised periodic schedules,
-// confirmed with CVODE).
+// `lpv falsify FILE [--table T.json] [--rate NU] [--horizon T] [--waypoints K]
+//  [--starts N] [--seed S] [--csv FILE] [--json]`: searches the admissible
+// schedules of an lpv-problem/1 file (inside its parameter set, within its
+// rate bounds or |rate| <= NU for every parameter or polytope weight) for one
+// along which x' = A(rho(t)) x grows (lpv::FalsifyModel: optimised periodic
+// schedules, confirmed with CVODE); with --table, of the closed loop
+// x' = (A - Bu K)(rho(t)) x of the file's plant and the gain table as the
+// runtime interpolates it.
 //
 // --json prints "found", "growth_rate" (1/s, the Floquet exponent by CVODE),
 // "growth_rate_optimizer", "simulated_growth_rate", "period", "waypoints",
@@ -17,10 +19,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "lpv/analysis/closed_loop.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
 #include "lpv/falsify/falsifier.h"
 #include "lpv/model/problem_file.h"
+#include "lpv/schedule/gain_table.h"
 #include "lpv/sim/csv_writer.h"
 
 namespace lpv::cli {
@@ -28,7 +32,7 @@ namespace lpv::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: lpv falsify FILE [--rate NU] [--horizon T] [--waypoints K] [--starts N] [--seed S] [--csv FILE] [--json]";
+    "usage: lpv falsify FILE [--table T.json] [--rate NU] [--horizon T] [--waypoints K] [--starts N] [--seed S] [--csv FILE] [--json]";
 
 nlohmann::ordered_json Rows(const Eigen::MatrixXd& m) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -43,7 +47,7 @@ nlohmann::ordered_json Rows(const Eigen::MatrixXd& m) {
 }  // namespace
 
 int RunFalsify(const Args& args) {
-  const ParsedOptions parsed(args, {"--json"}, {"--rate", "--horizon", "--waypoints", "--starts", "--seed", "--csv"},
+  const ParsedOptions parsed(args, {"--json"}, {"--rate", "--horizon", "--waypoints", "--starts", "--seed", "--csv", "--table"},
                              kUsage);
   parsed.RequirePositional(1, "FILE");
   FalsifyOptions options;
@@ -54,7 +58,17 @@ int RunFalsify(const Args& args) {
   options.seed = static_cast<std::uint64_t>(parsed.Integer("--seed", 0, 1L << 53).value_or(1));
   const std::string file = parsed.positional()[0];
   const LpvProblem problem = LoadProblemFile(file);
-  const FalsifyReport r = FalsifyModel(problem.model, options);
+  std::string subject = problem.model.name();
+  FalsifyReport r;
+  if (const auto table_path = parsed.Text("--table")) {
+    // The closed loop A - Bu K with K interpolated as the runtime does.
+    const GainTable table = GainTable::Load(*table_path);
+    const MatrixFunctionPtr closed = ClosedLoopFunction(problem.model, table, file);
+    r = Falsify(*closed, ScheduleSpace::FromParameters(problem.model.parameters(), options.rate), options);
+    subject += "' with table '" + *table_path;
+  } else {
+    r = FalsifyModel(problem.model, options);
+  }
   if (const auto csv = parsed.Text("--csv")) {
     CsvTable table;
     table.header.push_back("t");
@@ -95,7 +109,7 @@ int RunFalsify(const Args& args) {
     std::cout << j.dump() << "\n";
     return 0;
   }
-  std::cout << "falsify '" << problem.model.name() << "': " << r.summary << "\n";
+  std::cout << "falsify '" << subject << "': " << r.summary << "\n";
   for (std::size_t k = 0; k < r.schedule.waypoints.size(); ++k) {
     std::cout << "  waypoint " << k + 1 << ":";
     for (Eigen::Index j = 0; j < r.schedule.waypoints[k].size(); ++j) {

@@ -13,7 +13,7 @@ namespace {
 void PrintUsage(std::ostream& out) {
   out << "usage: lpv COMMAND [ARGS...]\n"
          "commands:\n"
-         "  simulate lesson [--nodes 0,0.5,1] [--integrator rk4|cvode] [--dt 0.002]\n"
+         "  simulate lesson [--nodes 0,0.5,1 | --table T.json] [--integrator rk4|cvode] [--dt 0.002]\n"
          "                  [--duration 40] [--csv FILE] [--json] [--rtol 1e-8] [--atol 1e-10]\n"
          "      the lesson's scheduled second-order axis (sampled-data loop)\n"
          "  validate FILE [--json]\n"
@@ -35,21 +35,27 @@ void PrintUsage(std::ostream& out) {
          "      the lesson's gain table: the interpolated closed loop over the envelope\n"
          "  verify DIR [--json]\n"
          "      re-verify an evidence package (checksums, certificate) without solving\n"
-         "  falsify FILE [--rate NU] [--horizon T] [--waypoints K] [--starts N] [--seed S]\n"
+         "  falsify FILE [--table T.json] [--rate NU] [--horizon T] [--waypoints K] [--starts N] [--seed S]\n"
          "               [--csv FILE] [--json]\n"
          "      search admissible schedules for one along which dx/dt = A(rho(t)) x grows\n"
          "      (optimised periodic schedules, Floquet growth rate confirmed with CVODE)\n"
-         "  rates FILE|lesson [--classes 'C1;C2'] [--nodes ...] [--tol T] [--solver ipopt|csdp]\n"
-         "                    [--csv FILE] [--json]\n"
+         "  rates FILE|lesson [--table T.json] [--classes 'C1;C2'] [--nodes ...] [--tol T]\n"
+         "                    [--solver ipopt|csdp] [--csv FILE] [--json]\n"
          "      per Lyapunov class the largest certified rate bound, and the smallest rate\n"
          "      bound at which a destabilising schedule is found\n"
          "  campaign FILE [--threads N] [--shard i/N] [--out RESULTS.json] [--csv FILE] [--json]\n"
          "  campaign merge RESULTS.json... [--out FILE] [--csv FILE] [--json]\n"
          "      a verification campaign of the lesson's loop (transitions, Monte Carlo,\n"
          "      faults) with pass/fail criteria; shards and their merge\n"
-         "  synthesize FILE [--lyapunov C] [--decay A] [--effort MU] [--table-out T.json] [--json]\n"
+         "  synthesize FILE|lesson [--lyapunov C] [--decay A] [--effort MU] [--table-out T.json] [--json]\n"
          "      state feedback u = -K(rho) x by LMIs, tabulated at nodes, and the tabulated\n"
-         "      loop certified as the runtime interpolates it\n"
+         "      loop certified as the runtime interpolates it; lesson [--nodes ...] [--rate NU]:\n"
+         "      the lesson's plant end to end, simulated beside the lesson's table (CVODE)\n"
+         "  interpolate FILE --table T.json [--lyapunov C] [--decay A] [--subdivisions S]\n"
+         "                   [--samples Q] [--no-falsify] [--table-out OUT.json] [--json]\n"
+         "      stability-preserving interpolation of a gain table (nodal Y, K = W Y^-1),\n"
+         "      compared with plain linear interpolation of K: certificates, frozen\n"
+         "      stability, falsification\n"
          "  --version, --help\n";
 }
 
@@ -82,6 +88,7 @@ int main(int argc, char** argv) {
     if (command == "rates") return lpv::cli::RunRates(args);
     if (command == "campaign") return lpv::cli::RunCampaignCommand(args);
     if (command == "synthesize") return lpv::cli::RunSynthesize(args);
+    if (command == "interpolate") return lpv::cli::RunInterpolate(args);
     std::cerr << "lpv: unknown command '" << command << "'\n";
     PrintUsage(std::cerr);
     return 2;

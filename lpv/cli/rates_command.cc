@@ -1,9 +1,11 @@
-// `lpv rates FILE|lesson [--classes 'C1;C2;...'] [--nodes 0,0.5,1] [--tol T]
-//  [--solver ipopt|csdp] [--csv FILE] [--json]`: for each Lyapunov class the
+// `lpv rates FILE|lesson [--table T.json] [--classes 'C1;C2;...'] [--nodes 0,0.5,1]
+//  [--tol T] [--solver ipopt|csdp] [--csv FILE] [--json]`: for each Lyapunov class the
 // largest certified rate bound, and the smallest rate bound at which the
 // falsifier finds a destabilising schedule (lpv::RateBrackets). Classes are
 // separated by ';' (basis functions contain commas); default constant,
-// affine, poly:2. `lesson` brackets the lesson's interpolated table.
+// affine, poly:2. `lesson` brackets the lesson's interpolated table; FILE
+// with --table the closed loop A - Bu K of the file's plant and the gain
+// table as the runtime interpolates it (as `lpv certify FILE --table`).
 //
 // --json prints "classes" [{"lyapunov", "certified" (null when none; "any"
 // for a constant P certified at every rate), "not_certified", "evaluations"}],
@@ -18,6 +20,7 @@
 #include <string>
 
 #include "lpv/analysis/closed_loop.h"
+#include "lpv/schedule/gain_table.h"
 #include "lpv/cli/certify_support.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/number_parsing.h"
@@ -34,7 +37,7 @@ namespace lpv::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: lpv rates FILE|lesson [--classes 'C1;C2;...'] [--nodes 0,0.5,1] [--tol T] [--solver ipopt|csdp] "
+    "usage: lpv rates FILE|lesson [--table T.json] [--classes 'C1;C2;...'] [--nodes 0,0.5,1] [--tol T] [--solver ipopt|csdp] "
     "[--csv FILE] [--json]";
 
 std::vector<LyapunovClass> ParseClasses(const std::string& text) {
@@ -71,7 +74,7 @@ void WriteHistory(const std::string& path, const RateBracketReport& r) {
 }  // namespace
 
 int RunRates(const Args& args) {
-  const ParsedOptions parsed(args, {"--json"}, {"--classes", "--nodes", "--tol", "--solver", "--csv"}, kUsage);
+  const ParsedOptions parsed(args, {"--json"}, {"--classes", "--nodes", "--tol", "--solver", "--csv", "--table"}, kUsage);
   parsed.RequirePositional(1, "FILE or lesson");
   RateBracketOptions options;
   if (auto text = parsed.Text("--classes")) options.classes = ParseClasses(*text);
@@ -91,11 +94,19 @@ int RunRates(const Args& args) {
     const MatrixFunctionPtr closed = lesson::LessonClosedLoop(lesson::MakeLessonGainTable(nodes));
     r = RateBrackets(*closed, lesson::LessonParameters(lesson::kScheduleRateLimit, nodes), *solver, options);
     name = "the lesson's table";
+    if (parsed.Has("--table")) throw UsageError{"--table applies to a FILE only\n" + std::string(kUsage)};
   } else {
     if (parsed.Has("--nodes")) throw UsageError{"--nodes applies to 'lesson' only\n" + std::string(kUsage)};
     const LpvProblem problem = LoadProblemFile(subject);
-    r = RateBracketsModel(problem.model, *solver, options);
-    name = "'" + problem.model.name() + "'";
+    if (auto table_path = parsed.Text("--table")) {
+      const GainTable table = GainTable::Load(*table_path);
+      const MatrixFunctionPtr closed = ClosedLoopFunction(problem.model, table, subject);
+      r = RateBrackets(*closed, problem.model.parameters(), *solver, options);
+      name = "'" + problem.model.name() + "' with table " + *table_path;
+    } else {
+      r = RateBracketsModel(problem.model, *solver, options);
+      name = "'" + problem.model.name() + "'";
+    }
   }
   if (auto csv = parsed.Text("--csv")) WriteHistory(*csv, r);
   if (parsed.Flag("--json")) {

@@ -1,7 +1,9 @@
-// `lpv simulate lesson [--nodes 0,0.5,1] [--integrator rk4|cvode] [--dt 0.002]
-//  [--duration 40] [--csv FILE] [--json] [--rtol 1e-8] [--atol 1e-10]`
+// `lpv simulate lesson [--nodes 0,0.5,1 | --table T.json] [--integrator rk4|cvode]
+//  [--dt 0.002] [--duration 40] [--csv FILE] [--json] [--rtol 1e-8] [--atol 1e-10]`
 // (FORMATS.md, "The lesson's example as a built-in"): runs the lesson's
-// scenario through the lpv runtime and prints its metrics.
+// scenario through the lpv runtime and prints its metrics; with --table, with
+// that gain table (one axis rho, K 1 x 2, Kr 1 x 1, e.g. from `lpv synthesize
+// lesson --table-out`) instead of the pole-placement design.
 //
 // Exit status 0 whenever the simulation ran, also when the integration
 // failed part-way (then `status` is integration_failed, with the failure
@@ -25,6 +27,7 @@
 #include "lpv/cli/commands.h"
 #include "lpv/cli/number_parsing.h"
 #include "lpv/core/error.h"
+#include "lpv/schedule/gain_table.h"
 #include "lpv/sim/closed_loop_simulator.h"
 #include "lpv/sim/csv_writer.h"
 #include "lpv/sim/cvode_factory.h"
@@ -88,7 +91,7 @@ SimulateArgs Parse(const Args& args) {
     }
     const bool known = option == "--json" || option == "--nodes" || option == "--integrator" ||
                        option == "--dt" || option == "--duration" || option == "--csv" ||
-                       option == "--rtol" || option == "--atol";
+                       option == "--rtol" || option == "--atol" || option == "--table";
     if (!known) throw UsageError{"unknown option '" + args[i] + "'"};
     // A repeated option would silently override the first value.
     if (!seen.insert(option).second) throw UsageError{option + " given more than once"};
@@ -121,11 +124,16 @@ SimulateArgs Parse(const Args& args) {
     } else if (option == "--csv") {
       if (value->empty()) throw UsageError{"--csv needs a file name"};
       parsed.csv_path = *value;
+    } else if (option == "--table") {
+      parsed.scenario.table = std::make_shared<const GainTable>(GainTable::Load(*value));
     } else if (option == "--rtol") {
       parsed.rtol = ParseNumber(option, *value);
     } else if (option == "--atol") {
       parsed.atol = ParseNumber(option, *value);
     }
+  }
+  if (parsed.scenario.table && seen.count("--nodes")) {
+    throw UsageError{"--nodes and --table exclude each other (the table has its nodes)"};
   }
   if (parsed.scenario.dt > parsed.scenario.duration) {
     ThrowInputError(kSource, "--dt", "must not exceed --duration " + Text(parsed.scenario.duration),

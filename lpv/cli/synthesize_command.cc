@@ -3,7 +3,8 @@
 // lpv-problem/1 file with Bu (lpv::SynthesizeModel): the synthesis LMI at
 // the nodes, K tabulated there, a dense check of the design with P = Y^-1,
 // and the certification of the loop the runtime will run (the table
-// interpolated). --table-out writes the gain table for the runtime (and for
+// interpolated). `lpv synthesize lesson` is the lesson end to end
+// (synthesize_lesson.cc). --table-out writes the gain table for the runtime (and for
 // `lpv certify FILE --table T.json`).
 //
 // --json prints "verdict" (of the tabulated loop's certification), "K"
@@ -28,14 +29,19 @@ namespace lpv::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: lpv synthesize FILE [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] [--effort MU] "
-    "[--table-out T.json] [--solver ipopt|csdp] [--json]";
+    "usage: lpv synthesize FILE|lesson [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] [--effort MU] "
+    "[--table-out T.json] [--solver ipopt|csdp] [--json]; lesson also [--nodes 0,0.5,1] [--rate 0.9]";
 
 }  // namespace
 
 int RunSynthesize(const Args& args) {
-  const ParsedOptions parsed(args, {"--json"}, {"--lyapunov", "--decay", "--effort", "--table-out", "--solver"}, kUsage);
-  parsed.RequirePositional(1, "FILE");
+  const ParsedOptions parsed(args, {"--json"},
+                             {"--lyapunov", "--decay", "--effort", "--table-out", "--solver", "--nodes", "--rate"}, kUsage);
+  parsed.RequirePositional(1, "FILE or lesson");
+  if (parsed.positional()[0] == "lesson") return RunSynthesizeLesson(parsed);
+  if (parsed.Has("--nodes") || parsed.Has("--rate")) {
+    throw UsageError{"--nodes and --rate apply to 'lesson' only\n" + std::string(kUsage)};
+  }
   SynthesisOptions options;
   if (auto c = parsed.Text("--lyapunov")) options.lyapunov = LyapunovClass::Parse(*c, "synthesize --lyapunov");
   options.decay_rate = parsed.Number("--decay", 0.0, 1e6).value_or(0.0);

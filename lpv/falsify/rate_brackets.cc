@@ -37,7 +37,11 @@ void SearchFalsified(const std::function<FalsifyReport(double)>& falsify, double
   const int budget = o.max_evaluations;
   // At the largest certified rate itself: a counterexample there would
   // contradict a certificate (the consistency check below).
-  if (floor > 0.0) run(floor);
+  if (floor > 0.0) {
+    run(floor);
+  } else if (run(0.0)) {
+    return;  // frozen unstable: falsified at rate 0
+  }
   double nu = floor > 0.0 ? std::min(2.0 * floor, o.upper_limit) : std::min(1.0, o.upper_limit);
   bool found = run(nu);
   // Grow while nothing is found; shrink (not below the certified floor)

@@ -8,7 +8,10 @@
 // it as a bug.
 //
 // The falsifier first runs at the largest certified rate (where it must
-// find nothing). The falsified end is then searched like the certified one: from twice the
+// find nothing), or, when no rate is certified, at rate 0: a loop that is
+// unstable for some frozen parameter is falsified at 0 and the search ends
+// there (without it the halving below would run the falsifier at ever
+// slower schedules, whose periods grow like 1/nu). The falsified end is then searched like the certified one: from twice the
 // largest certified rate (1 when none), doubling while nothing is found and
 // halving (not below the largest certified rate) while something is, then
 // bisecting between the largest rate without a counterexample and the

@@ -273,6 +273,24 @@ Eigen::VectorXd LmiProblem::TraceFunctional(VariableId v, const Eigen::MatrixXd&
   return c;
 }
 
+void LmiProblem::SetVariableValue(VariableId v, const Eigen::MatrixXd& X, Eigen::VectorXd* x) const {
+  const DecisionVariable& d = variable(v);
+  if (x == nullptr || x->size() != num_scalars_) {
+    ThrowInputError(kSource, "SetVariableValue: x", "must have num_scalars() entries");
+  }
+  if (X.rows() != d.rows || X.cols() != d.cols) {
+    ThrowInputError(kSource, "SetVariableValue: X", "must be " + std::to_string(d.rows) + " x " + std::to_string(d.cols),
+                    std::to_string(X.rows()) + " x " + std::to_string(X.cols()));
+  }
+  for (int i = 0; i < d.rows; ++i) {
+    if (d.structure == VariableStructure::kFull) {
+      for (int j = 0; j < d.cols; ++j) (*x)[d.offset + i * d.cols + j] = X(i, j);
+    } else {
+      for (int j = i; j < d.rows; ++j) (*x)[d.offset + SymmetricIndex(i, j, d.rows)] = X(i, j);
+    }
+  }
+}
+
 Eigen::MatrixXd LmiProblem::VariableValue(VariableId v, const Eigen::VectorXd& x) const {
   const DecisionVariable& d = variable(v);
   if (x.size() != num_scalars_) {

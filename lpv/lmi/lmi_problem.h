@@ -132,6 +132,9 @@ class LmiProblem {
 
   /// Matrix value of variable v at x.
   Eigen::MatrixXd VariableValue(VariableId v, const Eigen::VectorXd& x) const;
+  /// The inverse: writes X into v's scalars of *x (a symmetric variable
+  /// takes X's upper triangle). InputError for a wrong size of x or X.
+  void SetVariableValue(VariableId v, const Eigen::MatrixXd& X, Eigen::VectorXd* x) const;
   /// Affine data of an expression of this problem (see AffineCoefficients).
   /// For a symmetric variable the scalar X(i,j), i < j, multiplies
   /// L (E_ij + E_ji) R; exact zeros are dropped. InputError for an expression

@@ -248,4 +248,16 @@ std::vector<Eigen::VectorXd> ParameterSet::RateVertices() const {
   return result;
 }
 
+ParameterSet WithSymmetricRate(const ParameterSet& parameters, int only, double nu) {
+  std::vector<Parameter> list;
+  for (std::size_t j = 0; j < parameters.size(); ++j) {
+    const Parameter& p = parameters[j];
+    const bool change = only < 0 || static_cast<std::size_t>(only) == j;
+    const RateBound rate = !change ? p.rate() : (nu == 0.0 ? RateBound::Zero() : RateBound::Symmetric(nu));
+    list.emplace_back(p.name(), p.unit(), p.min(), p.max(), p.nominal(), rate,
+                      p.has_grid() ? p.grid() : std::vector<double>{});
+  }
+  return ParameterSet(std::move(list));
+}
+
 }  // namespace lpv

@@ -179,6 +179,12 @@ class ParameterSet {
   std::vector<Parameter> parameters_;
 };
 
+/// A copy of `parameters` in which parameter `only` (every parameter when
+/// only < 0) has the rate bound |rho'| <= nu (nu == 0: time-invariant);
+/// everything else unchanged. Throws InputError for nu negative or not
+/// finite (RateBound::Symmetric).
+ParameterSet WithSymmetricRate(const ParameterSet& parameters, int only, double nu);
+
 }  // namespace lpv
 
 #endif  // LPV_MODEL_PARAMETER_H_

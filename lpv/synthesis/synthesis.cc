@@ -73,9 +73,29 @@ SynthesisReport SynthesizeModel(const LpvModel& model, LmiSolver& solver, const 
   if (model.scheduling() == LpvModel::Scheduling::kSimplex) {
     ThrowInputError(source, "A", "synthesis needs a parameter box (a polytope has no nodes for a gain table)");
   }
-  const ParameterSet& parameters = model.parameters();
+  const std::size_t d = model.parameters().size();
+  return Synthesize(MakeFunction(model.a(), d), MakeFunction(model.bu(), d), model.parameters(), model.states(),
+                    model.inputs(), model.name(), solver, options);
+}
+
+SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& Bu, const ParameterSet& parameters,
+                           const SignalList& states, const SignalList& inputs, const std::string& name,
+                           LmiSolver& solver, const SynthesisOptions& options) {
+  options.Check();
   const std::size_t d = parameters.size();
-  const MatrixFunctionPtr A = MakeFunction(model.a(), d), Bu = MakeFunction(model.bu(), d);
+  if (A->dims() != d || Bu->dims() != d || A->rows() != A->cols() || Bu->rows() != A->rows()) {
+    ThrowInputError(kSource, "A, Bu", "need A n x n and Bu n x m over the parameters");
+  }
+  const Eigen::Index n = A->rows(), m = Bu->cols();
+  if (static_cast<Eigen::Index>(states.size()) != n || static_cast<Eigen::Index>(inputs.size()) != m) {
+    ThrowInputError(kSource, "states, inputs", "need one signal per state and per input");
+  }
+  const bool tracking = options.tracked_output.size() > 0;
+  if (tracking && (options.tracked_output.rows() != m || options.tracked_output.cols() != n ||
+                   !options.tracked_output.allFinite() ||
+                   static_cast<Eigen::Index>(options.references.size()) != m)) {
+    ThrowInputError(kSource, "tracked_output", "must be a finite m x n matrix (m inputs) with m references");
+  }
   SynthesisReport report;
   report.basis = MakeLyapunovBasis(options.lyapunov, parameters);
   const std::vector<Eigen::VectorXd> rates = RateVertices(report.basis, parameters);
@@ -134,16 +154,28 @@ SynthesisReport SynthesizeModel(const LpvModel& model, LmiSolver& solver, const 
     report.K.push_back(K);
     GainNode node;
     node.K = K;
-    node.Kr = Eigen::MatrixXd::Zero(K.rows(), 0);
+    if (tracking) {
+      // Unit DC gain r -> C x of x' = (A - Bu K) x + Bu Kr r.
+      const Eigen::MatrixXd b = Bu->Evaluate(rho);
+      const Eigen::MatrixXd dc = options.tracked_output * (b * K - A->Evaluate(rho)).fullPivLu().solve(b);
+      const Eigen::FullPivLU<Eigen::MatrixXd> lu(dc);
+      if (!dc.allFinite() || !lu.isInvertible()) {
+        ThrowInputError(kSource, "tracked_output", "the frozen loop's DC gain to the tracked output is singular at " +
+                                                       PointLabel(names, rho));
+      }
+      node.Kr = lu.inverse();
+    } else {
+      node.Kr = Eigen::MatrixXd::Zero(K.rows(), 0);
+    }
     node.x_trim = Eigen::VectorXd::Zero(K.cols());
     node.u_trim = Eigen::VectorXd::Zero(K.rows());
     gains.push_back(std::move(node));
   }
   std::vector<GridAxis> axes;
   for (std::size_t j = 0; j < d; ++j) axes.push_back({names[j], parameters[j].unit(), report.node_axes[j]});
-  report.table = std::make_shared<const GainTable>(model.name() + " (synthesised)", 1,
-                                                   RectilinearGrid(std::move(axes), "synthesis nodes"), model.states(),
-                                                   model.inputs(), SignalList(), std::move(gains));
+  report.table = std::make_shared<const GainTable>(name + " (synthesised)", 1,
+                                                   RectilinearGrid(std::move(axes), "synthesis nodes"), states, inputs,
+                                                   tracking ? options.references : SignalList(), std::move(gains));
   double largest_gain = 0.0;
   for (const Eigen::MatrixXd& K : report.K) largest_gain = std::max(largest_gain, Eigen::JacobiSVD<Eigen::MatrixXd>(K).singularValues()(0));
   // Dense check of the design, with P = Y^-1 and K = W Y^-1 pointwise.

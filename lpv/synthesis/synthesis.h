@@ -46,6 +46,12 @@ struct SynthesisOptions {
   /// The independent certification of the tabulated loop (its lyapunov
   /// and decay_rate are set from the fields above).
   CertifyOptions certify;
+  /// Reference feedforward for tracking: when not empty (p x n with p the
+  /// number of inputs), each node's Kr = (C (Bu K - A)^-1 Bu)^-1, the unit
+  /// DC gain from r to y = C x of the frozen loop (u = -K x + Kr r), and the
+  /// table's references are `references` (p signals). Empty: Kr is m x 0.
+  Eigen::MatrixXd tracked_output;
+  SignalList references;
   /// Throws InputError for values outside their ranges.
   void Check() const;
 };
@@ -85,6 +91,15 @@ struct SynthesisReport {
 /// Throws InputError for a model without Bu, a polytopic model, or invalid
 /// options.
 SynthesisReport SynthesizeModel(const LpvModel& model, LmiSolver& solver, const SynthesisOptions& options);
+
+/// The same for A (n x n) and Bu (n x m) given as functions over the box of
+/// `parameters` (nodes from the parameters' grids and the functions'
+/// breakpoints); `states` and `inputs` name the table's signals and `name`
+/// the table. Throws InputError for size mismatches, a tracked output of the
+/// wrong size or with singular DC gain at a node, or invalid options.
+SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& Bu, const ParameterSet& parameters,
+                           const SignalList& states, const SignalList& inputs, const std::string& name,
+                           LmiSolver& solver, const SynthesisOptions& options);
 
 }  // namespace lpv
 

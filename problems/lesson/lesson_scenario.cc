@@ -58,8 +58,27 @@ ConditionerOptions LessonConditionerOptions(double dt) {
 LessonScenario::LessonScenario(LessonScenarioOptions options) : options_(std::move(options)) {
   std::string error;
   if (!ToSimulationOptions(options_).IsValid(&error)) throw InputError(error);
-  node_gains_ = DesignLessonNodes(options_.nodes);
-  auto table = std::make_shared<const GainTable>(MakeLessonGainTable(options_.nodes));
+  std::shared_ptr<const GainTable> table = options_.table;
+  if (table) {
+    const char* source = "lesson scenario: table";
+    if (table->grid().dims() != 1 || table->grid().axis(0).name != "rho" || table->n_states() != 2 ||
+        table->n_inputs() != 1 || table->n_references() != 1) {
+      ThrowInputError(source, "grid, states, inputs, references",
+                      "must have one axis 'rho', 2 states, 1 input and 1 reference");
+    }
+    const std::vector<double>& points = table->grid().axis(0).points;
+    if (points.front() < kEnvelopeMin || points.back() > kEnvelopeMax) {
+      ThrowInputError(source, "grid", "must lie inside the envelope [0, 1]");
+    }
+    options_.nodes = points;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const GainNode& node = table->node(i);
+      node_gains_.push_back({points[i], node.K(0, 0), node.K(0, 1), node.Kr(0, 0)});
+    }
+  } else {
+    node_gains_ = DesignLessonNodes(options_.nodes);
+    table = std::make_shared<const GainTable>(MakeLessonGainTable(options_.nodes));
+  }
   runtime_ = std::make_unique<Runtime>(std::move(table), LessonConditionerOptions(options_.dt),
                                        LessonLimits());
 }

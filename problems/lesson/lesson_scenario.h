@@ -7,6 +7,7 @@
 #ifndef LPV_PROBLEMS_LESSON_LESSON_SCENARIO_H_
 #define LPV_PROBLEMS_LESSON_LESSON_SCENARIO_H_
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ struct LessonScenarioOptions {
   double dt = kDefaultDt;                            ///< sample period [s].
   double duration = kDefaultDuration;                ///< final time [s].
   bool record = true;                                ///< record the trace (for CSV).
+  /// A gain table to run instead of the pole-placement design at `nodes`
+  /// (e.g. a synthesised one): one axis "rho" inside the envelope [0, 1],
+  /// 2 states, 1 input, 1 reference (K 1 x 2, Kr 1 x 1). Null: the design.
+  std::shared_ptr<const GainTable> table;
 };
 
 /// A configured scenario: owns the plant, the gain table, the conditioner
@@ -32,8 +37,8 @@ struct LessonScenarioOptions {
 /// without rebuilding them.
 class LessonScenario {
  public:
-  /// Throws InputError for bad nodes, dt or duration (messages name the
-  /// field and the value).
+  /// Throws InputError for bad nodes, dt or duration, or a table of the
+  /// wrong shape (messages name the field and the value).
   explicit LessonScenario(LessonScenarioOptions options = {});
   ~LessonScenario();
   LessonScenario(const LessonScenario&) = delete;
@@ -44,7 +49,8 @@ class LessonScenario {
 
   const LessonScenarioOptions& options() const { return options_; }
   const GainTable& table() const;
-  /// The node gains of the design (same order as the nodes).
+  /// The node gains of the design (same order as the nodes), or of the
+  /// given table (its nodes).
   const std::vector<LessonNodeGains>& node_gains() const { return node_gains_; }
 
  private:

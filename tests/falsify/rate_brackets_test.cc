@@ -10,10 +10,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lpv/analysis/closed_loop.h"
 #include "lpv/core/error.h"
 #include "lpv/lmi/csdp_solver.h"
 #include "lpv/lmi/ipopt_solver.h"
 #include "lpv/model/problem_file.h"
+#include "lpv/schedule/gain_table.h"
 #include "problems/lesson/lesson_design.h"
 #include "problems/lesson/lesson_lpv.h"
 #include "tests/support/cli_runner.h"
@@ -71,6 +73,27 @@ TEST(RateBracketsTest, LoopsCertifiedAtEveryRateAreNotFalsified) {
   RateBracketOptions bad;
   bad.tolerance = 0.0;
   EXPECT_THROW(RateBrackets(*closed, lesson::LessonParameters(0.9, lesson::DefaultLessonNodes()), *solver, bad), InputError);
+}
+
+TEST(RateBracketsTest, FrozenUnstableLoopIsFalsifiedAtRateZero) {
+  // The plain interpolation of problems/interpolation's two node gains is
+  // unstable for frozen rho near 0.6 (spectral abscissa about 0.26 /s): the
+  // falsified end is rate 0, found by the first falsifier run (before the
+  // fix the search halved the rate towards 1e-9, each run slower than the
+  // last; it did not finish in 9 minutes).
+  const LpvProblem p = LoadProblemFile(testing_support::ProblemPath("interpolation/two_input_oscillator.json"));
+  const GainTable table = GainTable::Load(testing_support::ProblemPath("interpolation/two_input_oscillator_table.json"));
+  const MatrixFunctionPtr closed = ClosedLoopFunction(p.model, table, "test");
+  std::unique_ptr<LmiSolver> solver = MakeIpoptSolver();
+  RateBracketOptions o = Quick();
+  o.classes = {LyapunovClass::Parse("affine")};
+  const RateBracketReport r = RateBrackets(*closed, p.model.parameters(), *solver, o);
+  ASSERT_TRUE(r.has_falsified) << r.summary;
+  EXPECT_EQ(r.falsified, 0.0);
+  EXPECT_GT(r.falsified_report.growth_rate, 0.2);
+  EXPECT_EQ(r.falsify_history.size(), 1u);
+  EXPECT_FALSE(r.certified[0].has_certified);
+  EXPECT_TRUE(r.consistent);
 }
 
 TEST(RateBracketsTest, CommandReportsBothEndsAndTheHistory) {

@@ -65,6 +65,15 @@ TEST(LmiProblemTest, ScalarLayoutOfVariables) {
   EXPECT_EQ(problem.ScalarName(4), "P(1,2)");
   EXPECT_EQ(problem.ScalarName(10), "K(1,1)");
   EXPECT_EQ(problem.ScalarName(12), "t");
+  // SetVariableValue is the inverse of VariableValue.
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(13);
+  problem.SetVariableValue(p, P, &y);
+  problem.SetVariableValue(k, K, &y);
+  problem.SetVariableValue(t, Eigen::MatrixXd::Constant(1, 1, 12), &y);
+  EXPECT_EQ(y, x);
+  EXPECT_THROW(problem.SetVariableValue(k, P, &y), InputError);
+  Eigen::VectorXd short_x(3);
+  EXPECT_THROW(problem.SetVariableValue(p, P, &short_x), InputError);
 }
 
 TEST(LmiProblemTest, CoefficientsOfSymmetricFullAndTransposedVariables) {

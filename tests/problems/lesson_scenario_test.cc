@@ -278,5 +278,26 @@ TEST(LessonScenarioTest, RejectsBadOptions) {
   EXPECT_THROW(LessonScenario{options}, InputError);
 }
 
+TEST(LessonScenarioTest, RunsAGivenTableAndRejectsOtherShapes) {
+  // The design's own table given explicitly: the same run, bit for bit.
+  LessonScenarioOptions options;
+  options.table = std::make_shared<const GainTable>(MakeLessonGainTable(DefaultLessonNodes()));
+  Rk4Integrator a, b;
+  const SimulationResult given = RunLessonScenario(options, a);
+  const SimulationResult design = RunLessonScenario(LessonScenarioOptions{}, b);
+  EXPECT_EQ(given.metrics.rms_error, design.metrics.rms_error);
+  EXPECT_EQ(given.final_state, design.final_state);
+  // A table over [0, 2] leaves the envelope; one without a reference has
+  // no Kr for the lesson's command.
+  const GainTable wide = MakeLessonGainTable({0.0, 1.0});
+  std::vector<GainNode> nodes = wide.nodes();
+  RectilinearGrid outside({{"rho", "", {0.0, 2.0}}});
+  options.table = std::make_shared<const GainTable>("wide", 1, outside, wide.states(), wide.inputs(), wide.references(), nodes);
+  EXPECT_THROW(LessonScenario{options}, InputError);
+  for (GainNode& n : nodes) n.Kr = Eigen::MatrixXd::Zero(1, 0);
+  options.table = std::make_shared<const GainTable>("no reference", 1, wide.grid(), wide.states(), wide.inputs(), SignalList(), nodes);
+  EXPECT_THROW(LessonScenario{options}, InputError);
+}
+
 }  // namespace
 }  // namespace lpv::lesson

@@ -122,5 +122,67 @@ TEST(SynthesisTest, CommandWritesATableThatCertifies) {
   EXPECT_EQ(testing_support::RunLpv("synthesize " + model + " --effort 0").status, 2);
 }
 
+TEST(SynthesisTest, TrackingFeedforwardGivesUnitDcGainAtEveryNode) {
+  SynthesisOptions o;
+  o.lyapunov = LyapunovClass::Parse("affine");
+  o.tracked_output = Eigen::MatrixXd(1, 2);
+  o.tracked_output << 1, 0;
+  o.references = SignalList::Anonymous(1, "r");
+  const auto solver = MakeIpoptSolver();
+  const LpvProblem p = Unstable(0.5);
+  const SynthesisReport r = SynthesizeModel(p.model, *solver, o);
+  ASSERT_TRUE(r.table) << r.summary;
+  ASSERT_EQ(r.table->n_references(), 1u);
+  for (std::size_t k = 0; k < r.nodes.size(); ++k) {
+    // Independently: x' = (A - Bu K) x + Bu Kr r settles at x1 = r.
+    const double rho = r.nodes[k](0);
+    Eigen::Matrix2d Acl;
+    Acl << 0, 1, 1 + rho, 0;
+    Acl.row(1) -= r.K[k].row(0);
+    const Eigen::Vector2d b(0, 1);
+    const Eigen::Vector2d x = -Acl.inverse() * b * r.table->node(k).Kr(0, 0);
+    EXPECT_NEAR(x(0), 1.0, 1e-12) << rho;
+  }
+  SynthesisOptions bad = o;
+  bad.tracked_output = Eigen::MatrixXd::Ones(2, 2);
+  EXPECT_THROW(SynthesizeModel(p.model, *solver, bad), InputError);
+  bad = o;
+  bad.tracked_output << 0, 1;  // the rate: zero DC gain, no Kr exists
+  EXPECT_THROW(SynthesizeModel(p.model, *solver, bad), InputError);
+}
+
+// Issue 6 item 3 end to end: the lesson's plant synthesised at |rho'| <=
+// 0.9 with a decay rate of 1.5 /s, certified as the runtime interpolates it,
+// simulated with CVODE beside the lesson's own table.
+TEST(SynthesisTest, LessonEndToEnd) {
+  const std::string table = testing_support::ScratchPath("lesson_synthesised.json");
+  const auto r = testing_support::RunLpv("synthesize lesson --lyapunov affine --decay 1.5 --table-out " + table + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& s = j["synthesized"];
+  EXPECT_EQ(s["verdict"], "feasible");
+  EXPECT_GE(s["certified_decay_rate"].get<double>(), 1.5);
+  EXPECT_EQ(s["status"], "completed");
+  EXPECT_TRUE(j["dense_check"]["passed"].get<bool>());
+  // The lesson's table has no affine certificate of decay 1.5 /s (its
+  // largest certified decay with an affine P is about 1.03 /s), and its
+  // CVODE run is the one README and lesson_scenario_test reproduce
+  // (0.069618195426; 1e-9: the same program, deterministic).
+  EXPECT_NE(j["lesson"]["verdict"], "feasible");
+  EXPECT_NEAR(j["lesson"]["rms_error"].get<double>(), 0.069618195426, 1e-9);
+  // The synthesised loop tracks (within 20 % of the lesson's RMS error)
+  // without saturating.
+  EXPECT_LT(s["rms_error"].get<double>(), 1.2 * 0.069618195426);
+  EXPECT_EQ(s["saturation_time"].get<double>(), 0.0);
+  // The saved table through `lpv simulate lesson --table`: the same run.
+  const auto sim = testing_support::RunLpv("simulate lesson --table " + table + " --integrator cvode --json");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  EXPECT_NEAR(nlohmann::json::parse(sim.out)["rms_error"].get<double>(), s["rms_error"].get<double>(), 1e-12);
+  EXPECT_EQ(testing_support::RunLpv("simulate lesson --table " + table + " --nodes 0,1").status, 2);
+  std::remove(table.c_str());
+  EXPECT_EQ(testing_support::RunLpv("synthesize lesson --nodes 0,2").status, 2);
+  EXPECT_EQ(testing_support::RunLpv("synthesize " + testing_support::ProblemPath("gridded_pitch_axis.json") + " --rate 1").status, 2);
+}
+
 }  // namespace
 }  // namespace lpv

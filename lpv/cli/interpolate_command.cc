@@ -1,0 +1,123 @@
+// `lpv interpolate FILE --table T.json [--lyapunov C] [--decay A]
+//  [--subdivisions S] [--samples Q] [--no-falsify] [--table-out OUT.json]
+//  [--solver ipopt|csdp] [--json]`: stability-preserving interpolation of a
+// gain table for an lpv-problem/1 plant with Bu (lpv::InterpolateTable):
+// nodal Lyapunov matrices Y_c with W_c = K_c Y_c found by an LMI, K = W Y^-1
+// tabulated on the node axes refined S times, and both the given table
+// (plain linear interpolation of K) and the refined one certified as the
+// runtime interpolates them, with their dense frozen checks and (unless
+// --no-falsify) the falsifier's worst periodic schedule at the file's rates.
+// --table-out writes the refined table (for the runtime, and for `lpv certify
+// FILE --table OUT.json`).
+//
+// --json prints "verdict" (the refined table's certificate), "level"
+// ("rate-bounded", "frozen" or "none"), "lmi_check", "lmi_margin", "nodes"
+// (given, refined), "node_deviation", "largest_gain" {"given", "refined"},
+// and for "plain" and "preserved": {"verdict", "margin", "guarantee",
+// "frozen_stable", "worst_abscissa", "worst_point", "falsified",
+// "growth_rate"}, "solves", "summary". Exit status 0 whatever the verdict;
+// 2 for bad usage or input.
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "lpv/analysis/certify_json.h"
+#include "lpv/cli/certify_support.h"
+#include "lpv/cli/commands.h"
+#include "lpv/cli/option_parser.h"
+#include "lpv/core/error.h"
+#include "lpv/model/problem_file.h"
+#include "lpv/synthesis/gain_interpolation.h"
+
+namespace lpv::cli {
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: lpv interpolate FILE --table T.json [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] "
+    "[--subdivisions S] [--samples Q] [--no-falsify] [--table-out OUT.json] [--solver ipopt|csdp] [--json]";
+
+nlohmann::ordered_json LoopJson(const CertifyReport& c, bool falsified, const FalsifyReport& f) {
+  nlohmann::ordered_json j;
+  j["verdict"] = VerdictName(c.verdict);
+  j["margin"] = c.margin;
+  j["guarantee"] = CertificateGuaranteeName(c.guarantee);
+  j["frozen_stable"] = c.frozen.stable;
+  j["worst_abscissa"] = c.frozen.worst_abscissa.spectral_abscissa;
+  j["worst_point"] = VectorJson(c.frozen.worst_abscissa.rho);
+  if (falsified) {
+    j["falsified"] = f.found;
+    j["growth_rate"] = f.growth_rate;
+  }
+  j["summary"] = c.summary;
+  return j;
+}
+
+void PrintLoop(const char* name, const CertifyReport& c, bool falsified, const FalsifyReport& f) {
+  std::cout << "  " << name << ": " << VerdictName(c.verdict) << " (" << CertificateGuaranteeName(c.guarantee)
+            << "); frozen " << (c.frozen.stable ? "stable" : "UNSTABLE") << ", worst abscissa "
+            << FormatNumber(c.frozen.worst_abscissa.spectral_abscissa) << " 1/s at " << c.frozen.worst_abscissa.label;
+  if (falsified) {
+    std::cout << "; falsifier: "
+              << (f.found ? "destabilising schedule, growth " + FormatNumber(f.growth_rate) + " 1/s (CVODE)"
+                          : "none found (best growth " + FormatNumber(f.growth_rate) + " 1/s)");
+  }
+  std::cout << "\n";
+}
+
+}  // namespace
+
+int RunInterpolate(const Args& args) {
+  const ParsedOptions parsed(args, {"--json", "--no-falsify"},
+                             {"--table", "--lyapunov", "--decay", "--subdivisions", "--samples", "--table-out", "--solver"},
+                             kUsage);
+  parsed.RequirePositional(1, "FILE");
+  const std::optional<std::string> table_path = parsed.Text("--table");
+  if (!table_path) throw UsageError{std::string("--table T.json is required\n") + kUsage};
+  InterpolationOptions options;
+  if (auto c = parsed.Text("--lyapunov")) options.certify.lyapunov = LyapunovClass::Parse(*c, "interpolate --lyapunov");
+  options.decay_rate = parsed.Number("--decay", 0.0, 1e6).value_or(0.0);
+  options.table_subdivisions = static_cast<int>(parsed.Integer("--subdivisions", 1, 1000).value_or(options.table_subdivisions));
+  options.cell_samples = static_cast<int>(parsed.Integer("--samples", 1, 1000).value_or(options.cell_samples));
+  options.falsify = !parsed.Flag("--no-falsify");
+  std::unique_ptr<LmiSolver> solver = MakeNamedSolver(parsed.Text("--solver").value_or("ipopt"));
+  const std::string file = parsed.positional()[0];
+  const LpvProblem problem = LoadProblemFile(file);
+  const GainTable table = GainTable::Load(*table_path);
+  const InterpolationReport r = InterpolateTable(problem.model, table, *solver, options);
+  if (auto out = parsed.Text("--table-out")) {
+    if (!r.table) ThrowInputError(*out, "--table-out", "no table: no stability-preserving interpolation was found");
+    r.table->Save(*out);
+  }
+  if (parsed.Flag("--json")) {
+    nlohmann::ordered_json j;
+    j["verdict"] = VerdictName(r.verdict);
+    j["level"] = InterpolationLevelName(r.level);
+    j["lmi_check"] = r.lmi_verdict.summary;
+    j["lmi_margin"] = r.lmi_margin;
+    j["nodes"] = {{"given", table.grid().size()}, {"refined", r.table ? r.table->grid().size() : 0}};
+    j["node_deviation"] = r.node_deviation;
+    j["largest_gain"] = {{"given", r.largest_gain_given}, {"refined", r.largest_gain_refined}};
+    j["plain"] = LoopJson(r.plain, r.falsified, r.plain_falsify);
+    if (r.table) j["preserved"] = LoopJson(r.preserved, r.falsified, r.preserved_falsify);
+    j["solves"] = r.solves;
+    j["summary"] = r.summary;
+    j["file"] = file;
+    j["table"] = *table_path;
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::cout << "interpolate '" << problem.model.name() << "' with table " << *table_path << ": "
+            << VerdictName(r.verdict) << "\n  nodal Y: " << InterpolationLevelName(r.level) << " ("
+            << r.lmi_verdict.summary << ")\n";
+  PrintLoop("plain linear interpolation of K", r.plain, r.falsified, r.plain_falsify);
+  if (r.table) {
+    std::cout << "  stability-preserving K = W Y^-1 at " << r.table->grid().size() << " nodes (node gains kept to "
+              << FormatNumber(r.node_deviation) << "; largest ||K|| " << FormatNumber(r.largest_gain_refined)
+              << ", given " << FormatNumber(r.largest_gain_given) << ")\n";
+    PrintLoop("stability-preserving interpolation", r.preserved, r.falsified, r.preserved_falsify);
+  }
+  return 0;
+}
+
+}  // namespace lpv::cli

@@ -1,0 +1,261 @@
+#include "lpv/synthesis/gain_interpolation.h"
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "lpv/analysis/closed_loop.h"
+#include "lpv/analysis/lyapunov_basis.h"
+#include "lpv/analysis/lyapunov_lmi.h"
+#include "lpv/core/error.h"
+#include "lpv/synthesis/interpolation_lmi.h"
+
+namespace lpv {
+
+namespace {
+
+constexpr const char* kSource = "interpolation";
+
+double SpectralNorm(const Eigen::MatrixXd& K) { return Eigen::JacobiSVD<Eigen::MatrixXd>(K).singularValues()(0); }
+
+// The cell of `grid` containing rho (lower corner multi-index; the last
+// cell for the top breakpoint). rho is inside the grid's box.
+std::vector<std::size_t> CellOf(const RectilinearGrid& grid, const Eigen::VectorXd& rho) {
+  std::vector<std::size_t> lower(grid.dims(), 0);
+  for (std::size_t j = 0; j < grid.dims(); ++j) {
+    const std::vector<double>& p = grid.axis(j).points;
+    if (p.size() == 1) continue;
+    const auto it = std::upper_bound(p.begin(), p.end(), rho(static_cast<Eigen::Index>(j)));
+    const std::size_t i = it == p.begin() ? 0 : static_cast<std::size_t>(it - p.begin()) - 1;
+    lower[j] = std::min(i, p.size() - 2);
+  }
+  return lower;
+}
+
+// Axes of `grid` with each interval split into s parts.
+std::vector<GridAxis> RefinedAxes(const RectilinearGrid& grid, int s) {
+  std::vector<GridAxis> out;
+  for (const GridAxis& axis : grid.axes()) {
+    GridAxis r{axis.name, axis.unit, {}};
+    for (std::size_t i = 0; i + 1 < axis.points.size(); ++i) {
+      for (int k = 0; k < s; ++k) r.points.push_back(axis.points[i] + (axis.points[i + 1] - axis.points[i]) * k / s);
+    }
+    r.points.push_back(axis.points.back());
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+struct LmiOutcome {
+  VerdictReport verdict;
+  double margin = 0.0;
+  std::vector<Eigen::MatrixXd> Y;  // per node, when feasible
+  int solves = 0;
+};
+
+// Y per grid node from a solution.
+std::vector<Eigen::MatrixXd> NodeMatrices(const InterpolationLmi& lmi, std::size_t nodes, const Eigen::VectorXd& x) {
+  std::vector<Eigen::MatrixXd> Y;
+  for (std::size_t c = 0; c < nodes; ++c) Y.push_back(lmi.problem.VariableValue(lmi.Y[lmi.node_variable[c]], x));
+  return Y;
+}
+
+// At the given rate vertices: the margin form, verified at half its margin
+// after pulling Y a relative 1e-6 towards the middle of [I/kappa, I] (an
+// interior-point solver returns the active bound Y <= I violated by its
+// tolerance, ~1e-8 for CSDP; the shift changes N by ~1e-6 ||A - Bu K||,
+// far below half the margin, and the verification is of the shifted point
+// itself, so it can only fail, never pass wrongly); when that is not
+// verified, the homogeneous feasibility form at the same rates.
+LmiOutcome SolveAtRates(const MatrixFunction& A, const MatrixFunction& Bu, const GainTable& table,
+                        const std::vector<Eigen::MatrixXd>& K, const std::vector<bool>& varies,
+                        const std::vector<Eigen::VectorXd>& rates, LyapunovLmiOptions lmi_options, LmiSolver& solver,
+                        const InterpolationOptions& options) {
+  LmiOutcome out;
+  const std::size_t nodes = table.grid().size();
+  lmi_options.form = LyapunovLmiOptions::Form::kMargin;
+  const InterpolationLmi lmi =
+      BuildInterpolationLmi(A, Bu, table.grid(), K, varies, rates, options.cell_samples, lmi_options);
+  LmiSolution solution = solver.Solve(lmi.problem, options.solve);
+  ++out.solves;
+  const bool solved = solution.x.size() == lmi.problem.num_scalars();
+  const double t_star = solved ? solution.x(lmi.problem.variable(lmi.t).offset) : std::numeric_limits<double>::quiet_NaN();
+  if (solved && t_star > 0.0) {
+    constexpr double kShift = 1e-6;
+    const double middle = 0.5 * (1.0 + 1.0 / options.condition_bound);
+    for (VariableId v : lmi.Y) {
+      const Eigen::MatrixXd Y = lmi.problem.VariableValue(v, solution.x);
+      const Eigen::MatrixXd shifted =
+          (1.0 - kShift) * Y + kShift * middle * Eigen::MatrixXd::Identity(Y.rows(), Y.cols());
+      lmi.problem.SetVariableValue(v, shifted, &solution.x);
+    }
+    solution.x(lmi.problem.variable(lmi.t).offset) = 0.5 * t_star;
+    out.verdict = Verify(lmi.problem, solution, options.verdict);
+    if (out.verdict.verdict == Verdict::kFeasible) {
+      out.margin = t_star;
+      out.Y = NodeMatrices(lmi, nodes, solution.x);
+      return out;
+    }
+  }
+  lmi_options.form = LyapunovLmiOptions::Form::kFeasibility;
+  const InterpolationLmi feasibility =
+      BuildInterpolationLmi(A, Bu, table.grid(), K, varies, rates, options.cell_samples, lmi_options);
+  const LmiSolution s = solver.Solve(feasibility.problem, options.solve);
+  ++out.solves;
+  out.verdict = Verify(feasibility.problem, s, options.verdict);
+  if (out.verdict.verdict == Verdict::kFeasible) out.Y = NodeMatrices(feasibility, nodes, s.x);
+  return out;
+}
+
+}  // namespace
+
+const char* InterpolationLevelName(InterpolationLevel level) {
+  switch (level) {
+    case InterpolationLevel::kRateBounded: return "rate-bounded";
+    case InterpolationLevel::kFrozen: return "frozen";
+    case InterpolationLevel::kNone: return "none";
+  }
+  return "none";
+}
+
+CertifyOptions InterpolationOptions::AffineCertify() {
+  CertifyOptions o;
+  o.lyapunov = LyapunovClass::Parse("affine");
+  return o;
+}
+
+void InterpolationOptions::Check() const {
+  if (cell_samples < 1 || cell_samples > 1000) ThrowInputError(kSource, "cell_samples", "must be in 1..1000");
+  if (table_subdivisions < 1 || table_subdivisions > 1000) {
+    ThrowInputError(kSource, "table_subdivisions", "must be in 1..1000");
+  }
+  if (!(decay_rate >= 0.0) || !std::isfinite(decay_rate)) ThrowInputError(kSource, "decay", "must be finite and >= 0", FormatNumber(decay_rate));
+  if (!(condition_bound > 1.0) || !std::isfinite(condition_bound)) {
+    ThrowInputError(kSource, "condition_bound", "must be finite and > 1", FormatNumber(condition_bound));
+  }
+  certify.Check();
+  if (falsify) falsifier.Check();
+}
+
+InterpolationReport InterpolateTable(const LpvModel& model, const GainTable& table, LmiSolver& solver,
+                                     const InterpolationOptions& options) {
+  options.Check();
+  const std::string source = "LPV model '" + model.name() + "'";
+  if (model.scheduling() == LpvModel::Scheduling::kSimplex) {
+    ThrowInputError(source, "A", "interpolation needs a parameter box (a polytope has no nodes for a gain table)");
+  }
+  // Checks Bu and that the table matches the model.
+  const MatrixFunctionPtr plain_loop = ClosedLoopFunction(model, table, source);
+  const ParameterSet& parameters = model.parameters();
+  const std::size_t d = parameters.size();
+  const MatrixFunctionPtr A = MakeFunction(model.a(), d), Bu = MakeFunction(model.bu(), d);
+  const RectilinearGrid& grid = table.grid();
+  std::vector<Eigen::MatrixXd> K;
+  InterpolationReport report;
+  for (const GainNode& node : table.nodes()) {
+    K.push_back(node.K);
+    report.largest_gain_given = std::max(report.largest_gain_given, SpectralNorm(node.K));
+  }
+  std::vector<std::string> names;
+  for (const Parameter& p : parameters.parameters()) names.push_back(p.name());
+  LyapunovLmiOptions lmi_options;
+  lmi_options.decay_rate = options.decay_rate;
+  lmi_options.condition_bound = options.condition_bound;
+  lmi_options.parameter_names = names;
+
+  // 1. At the plant's rate bounds (Y constant along unbounded-rate axes);
+  // then frozen (every rate 0, Y free along every axis).
+  const LyapunovBasis affine = MakeLyapunovBasis(LyapunovClass::Parse("affine"), parameters);
+  LmiOutcome outcome = SolveAtRates(*A, *Bu, table, K, affine.depends, RateVertices(affine, parameters), lmi_options,
+                                    solver, options);
+  report.solves += outcome.solves;
+  bool any_rate = false;
+  for (const Parameter& p : parameters.parameters()) any_rate = any_rate || p.rate().kind() != RateBoundKind::kZero;
+  report.level = any_rate ? InterpolationLevel::kRateBounded : InterpolationLevel::kFrozen;
+  if (outcome.Y.empty() && any_rate) {
+    const std::vector<Eigen::VectorXd> zero(1, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(d)));
+    outcome = SolveAtRates(*A, *Bu, table, K, std::vector<bool>(d, true), zero, lmi_options, solver, options);
+    report.solves += outcome.solves;
+    report.level = InterpolationLevel::kFrozen;
+  }
+  report.lmi_verdict = outcome.verdict;
+  report.lmi_margin = outcome.margin;
+
+  // 3a. The plain table's loop, certified the same way as the refined one.
+  CertifyOptions certify = options.certify;
+  certify.decay_rate = options.decay_rate;
+  report.plain = Certify(*plain_loop, parameters, solver, certify);
+  report.solves += report.plain.solves;
+  if (options.falsify) report.plain_falsify = Falsify(*plain_loop, ScheduleSpace::FromParameters(parameters, options.falsifier.rate), options.falsifier);
+
+  std::ostringstream out;
+  if (outcome.Y.empty()) {
+    report.level = InterpolationLevel::kNone;
+    report.verdict = outcome.verdict.verdict == Verdict::kInfeasible ? Verdict::kInfeasible : Verdict::kUnknown;
+    report.falsified = options.falsify;
+    out << VerdictName(report.verdict) << ": "
+        << (report.verdict == Verdict::kInfeasible
+                ? "no nodal Y makes the node gains' interpolation stable even for frozen parameters ("
+                : "the interpolation LMI was not solved (")
+        << outcome.verdict.summary << "); plain interpolation: " << report.plain.summary;
+    report.summary = out.str();
+    return report;
+  }
+  report.Y = outcome.Y;
+
+  // 2. K = W Y^-1 on the refined axes.
+  const RectilinearGrid refined(RefinedAxes(grid, options.table_subdivisions), "refined interpolation nodes");
+  std::vector<GainNode> nodes;
+  for (std::size_t f = 0; f < refined.size(); ++f) {
+    const Eigen::VectorXd rho = refined.Point(f);
+    const CellWeights weights = NodalWeights(grid, CellOf(grid, rho), rho);
+    const GainNode& first = table.node(0);
+    Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(first.K.cols(), first.K.cols());
+    Eigen::MatrixXd W = Eigen::MatrixXd::Zero(first.K.rows(), first.K.cols());
+    GainNode node{Eigen::MatrixXd::Zero(first.K.rows(), first.K.cols()), Eigen::MatrixXd::Zero(first.Kr.rows(), first.Kr.cols()),
+                  Eigen::VectorXd::Zero(first.x_trim.size()), Eigen::VectorXd::Zero(first.u_trim.size())};
+    for (std::size_t c = 0; c < weights.nodes.size(); ++c) {
+      const double w = weights.w(static_cast<Eigen::Index>(c));
+      const std::size_t i = weights.nodes[c];
+      Y += w * report.Y[i];
+      W += w * K[i] * report.Y[i];
+      node.Kr += w * table.node(i).Kr;
+      node.x_trim += w * table.node(i).x_trim;
+      node.u_trim += w * table.node(i).u_trim;
+    }
+    node.K = Y.transpose().partialPivLu().solve(W.transpose()).transpose();  // W Y^-1 (Y symmetric)
+    report.largest_gain_refined = std::max(report.largest_gain_refined, SpectralNorm(node.K));
+    nodes.push_back(std::move(node));
+  }
+  report.table = std::make_shared<const GainTable>(table.name() + " (stability-preserving interpolation)", table.version(),
+                                                   refined, table.states(), table.inputs(), table.references(),
+                                                   std::move(nodes));
+  for (std::size_t c = 0; c < grid.size(); ++c) {
+    const Eigen::VectorXd rho = grid.Point(c);
+    const Eigen::MatrixXd Kc = GainFunction(*report.table)->Evaluate(rho);
+    report.node_deviation = std::max(report.node_deviation, (Kc - K[c]).cwiseAbs().maxCoeff());
+  }
+
+  // 3b, 4. The refined table's loop.
+  const MatrixFunctionPtr preserved_loop = ClosedLoopFunction(model, *report.table, source);
+  report.preserved = Certify(*preserved_loop, parameters, solver, certify);
+  report.solves += report.preserved.solves;
+  if (options.falsify) {
+    report.preserved_falsify =
+        Falsify(*preserved_loop, ScheduleSpace::FromParameters(parameters, options.falsifier.rate), options.falsifier);
+    report.falsified = true;
+  }
+  report.verdict = report.preserved.verdict;
+  out << VerdictName(report.verdict) << ": nodal Y found (" << InterpolationLevelName(report.level) << ", LMI margin "
+      << FormatNumber(report.lmi_margin) << "); K = W Y^-1 tabulated at " << refined.size() << " nodes (given "
+      << grid.size() << ", node gains kept to " << FormatNumber(report.node_deviation) << ", largest ||K|| "
+      << FormatNumber(report.largest_gain_refined) << " vs " << FormatNumber(report.largest_gain_given)
+      << " at the nodes); preserved: " << report.preserved.summary << "; plain: " << report.plain.summary;
+  report.summary = out.str();
+  return report;
+}
+
+}  // namespace lpv
