@@ -11,12 +11,15 @@
 // FILE --table OUT.json`).
 //
 // --json prints "verdict" (the refined table's certificate), "level"
-// ("rate-bounded", "frozen" or "none"), "lmi_check", "lmi_margin", "nodes"
-// (given, refined), "node_deviation", "largest_gain" {"given", "refined"},
-// and for "plain" and "preserved": {"verdict", "margin", "guarantee",
-// "frozen_stable", "worst_abscissa", "worst_point", "falsified",
-// "growth_rate"}, "solves", "summary". Exit status 0 whatever the verdict;
-// 2 for bad usage or input.
+// ("rate-bounded", "frozen" or "none"), "lmi_check", "lmi_form" ("margin",
+// "feasibility" or null), "lmi_margin" (null unless the margin form's),
+// "nodes" {"given", "refined"}, "node_deviation", "largest_gain" {"given",
+// "refined"} (refined entries null without a refined table), and for
+// "plain" and "preserved" (the latter only with a refined table):
+// {"verdict", "margin", "guarantee", "frozen_stable", "worst_abscissa",
+// "worst_point", "falsified", "growth_rate" (these two unless
+// --no-falsify), "summary"}, then "solves", "summary", "file", "table".
+// Exit status 0 whatever the verdict; 2 for bad usage or input.
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -94,10 +97,13 @@ int RunInterpolate(const Args& args) {
     j["verdict"] = VerdictName(r.verdict);
     j["level"] = InterpolationLevelName(r.level);
     j["lmi_check"] = r.lmi_verdict.summary;
-    j["lmi_margin"] = r.lmi_margin;
-    j["nodes"] = {{"given", table.grid().size()}, {"refined", r.table ? r.table->grid().size() : 0}};
-    j["node_deviation"] = r.node_deviation;
-    j["largest_gain"] = {{"given", r.largest_gain_given}, {"refined", r.largest_gain_refined}};
+    j["lmi_form"] = r.lmi_form.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.lmi_form);
+    j["lmi_margin"] = r.lmi_form == "margin" ? nlohmann::ordered_json(r.lmi_margin) : nlohmann::ordered_json(nullptr);
+    const nlohmann::ordered_json none(nullptr);
+    j["nodes"] = {{"given", table.grid().size()}, {"refined", r.table ? nlohmann::ordered_json(r.table->grid().size()) : none}};
+    j["node_deviation"] = r.table ? nlohmann::ordered_json(r.node_deviation) : none;
+    j["largest_gain"] = {{"given", r.largest_gain_given},
+                         {"refined", r.table ? nlohmann::ordered_json(r.largest_gain_refined) : none}};
     j["plain"] = LoopJson(r.plain, r.falsified, r.plain_falsify);
     if (r.table) j["preserved"] = LoopJson(r.preserved, r.falsified, r.preserved_falsify);
     j["solves"] = r.solves;

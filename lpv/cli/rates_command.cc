@@ -85,6 +85,9 @@ int RunRates(const Args& args) {
   const std::string subject = parsed.positional()[0];
   RateBracketReport r;
   std::string name = subject;
+  if (subject == "lesson" && parsed.Has("--table")) {
+    throw UsageError{"--table applies to a FILE only\n" + std::string(kUsage)};
+  }
   if (subject == "lesson") {
     std::vector<double> nodes = lesson::DefaultLessonNodes();
     if (auto text = parsed.Text("--nodes")) {
@@ -94,7 +97,6 @@ int RunRates(const Args& args) {
     const MatrixFunctionPtr closed = lesson::LessonClosedLoop(lesson::MakeLessonGainTable(nodes));
     r = RateBrackets(*closed, lesson::LessonParameters(lesson::kScheduleRateLimit, nodes), *solver, options);
     name = "the lesson's table";
-    if (parsed.Has("--table")) throw UsageError{"--table applies to a FILE only\n" + std::string(kUsage)};
   } else {
     if (parsed.Has("--nodes")) throw UsageError{"--nodes applies to 'lesson' only\n" + std::string(kUsage)};
     const LpvProblem problem = LoadProblemFile(subject);

@@ -1,5 +1,5 @@
-// `lpv synthesize FILE [--lyapunov C] [--decay A] [--effort MU] [--table-out T.json]
-//  [--solver ipopt|csdp] [--json]`: LPV state feedback u = -K(rho) x for an
+// `lpv synthesize FILE [--lyapunov C] [--decay A] [--effort MU] [--damping Z]
+//  [--max-frequency W] [--table-out T.json] [--solver ipopt|csdp] [--json]`: LPV state feedback u = -K(rho) x for an
 // lpv-problem/1 file with Bu (lpv::SynthesizeModel): the synthesis LMI at
 // the nodes, K tabulated there, a dense check of the design with P = Y^-1,
 // and the certification of the loop the runtime will run (the table
@@ -10,9 +10,12 @@
 // --json prints "verdict" (of the tabulated loop's certification), "K"
 // ([{"rho": [...], "K": [[...]]}] per node), "margin" (the synthesis LMI's
 // t*), "lmi_check", "dense_check" {"passed", "points", "worst_abscissa",
-// "worst_margin"}, "closed_loop" (the certification's summary), "solves",
+// "worst_margin"}, "region" (with --damping or --max-frequency: "passed",
+// "node_worst_damping", "node_largest_frequency", "table_worst_damping",
+// "table_largest_frequency"), "closed_loop" (the certification's summary), "solves",
 // "summary". Exit status 0 whatever the verdict; 2 for bad usage or input.
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -30,13 +33,16 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: lpv synthesize FILE|lesson [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] [--effort MU] "
-    "[--table-out T.json] [--solver ipopt|csdp] [--json]; lesson also [--nodes 0,0.5,1] [--rate 0.9]";
+    "[--damping Z] [--max-frequency W] [--table-out T.json] [--solver ipopt|csdp] [--json]; lesson also [--nodes 0,0.5,1] "
+    "[--rate 0.9]";
 
 }  // namespace
 
 int RunSynthesize(const Args& args) {
   const ParsedOptions parsed(args, {"--json"},
-                             {"--lyapunov", "--decay", "--effort", "--table-out", "--solver", "--nodes", "--rate"}, kUsage);
+                             {"--lyapunov", "--decay", "--effort", "--table-out", "--solver", "--nodes", "--rate", "--damping",
+                              "--max-frequency"},
+                             kUsage);
   parsed.RequirePositional(1, "FILE or lesson");
   if (parsed.positional()[0] == "lesson") return RunSynthesizeLesson(parsed);
   if (parsed.Has("--nodes") || parsed.Has("--rate")) {
@@ -46,6 +52,9 @@ int RunSynthesize(const Args& args) {
   if (auto c = parsed.Text("--lyapunov")) options.lyapunov = LyapunovClass::Parse(*c, "synthesize --lyapunov");
   options.decay_rate = parsed.Number("--decay", 0.0, 1e6).value_or(0.0);
   options.effort_bound = parsed.Number("--effort", 0.0, 1e12, true).value_or(options.effort_bound);
+  options.region.min_damping = parsed.Number("--damping", 0.0, 0.999999).value_or(0.0);
+  options.region.max_frequency =
+      parsed.Number("--max-frequency", 0.0, 1e12, true).value_or(std::numeric_limits<double>::infinity());
   std::unique_ptr<LmiSolver> solver = MakeNamedSolver(parsed.Text("--solver").value_or("ipopt"));
   const std::string file = parsed.positional()[0];
   const LpvProblem problem = LoadProblemFile(file);
@@ -66,6 +75,12 @@ int RunSynthesize(const Args& args) {
     j["dense_check"] = {{"passed", r.dense.passed}, {"points", r.dense.points}, {"worst_abscissa", r.dense.worst_abscissa},
                         {"worst_margin", r.dense.worst_margin}};
     j["closed_loop"] = r.closed_loop.summary;
+    if (r.region.checked) {
+      j["region"] = {{"passed", r.region.passed}, {"node_worst_damping", r.region.node_worst_damping},
+                     {"node_largest_frequency", r.region.node_largest_frequency},
+                     {"table_worst_damping", r.region.table_worst_damping},
+                     {"table_largest_frequency", r.region.table_largest_frequency}};
+    }
     j["solves"] = r.solves;
     j["summary"] = r.summary;
     j["file"] = file;

@@ -1,5 +1,6 @@
 // `lpv synthesize lesson [--nodes 0,0.5,1] [--rate 0.9] [--lyapunov C]
-//  [--decay A] [--effort MU] [--table-out T.json] [--solver ipopt|csdp]
+//  [--decay A] [--effort MU] [--damping Z] [--max-frequency W]
+//  [--table-out T.json] [--solver ipopt|csdp]
 //  [--json]`: issue 6 item 3 end to end on the lesson's plant (§4.1, §10):
 //  1. synthesis of u = -K(rho) x + Kr(rho) r by LMIs on the linearised axis
 //     A(rho), Bu(rho) (lesson_lpv.h, g = 1 / (1 + 0.8 rho) exact) over
@@ -18,6 +19,7 @@
 // "status"}, plus "dense_check", "lmi_margin", "solves", "summary".
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -107,6 +109,9 @@ int RunSynthesizeLesson(const ParsedOptions& parsed) {
   if (auto c = parsed.Text("--lyapunov")) options.lyapunov = LyapunovClass::Parse(*c, "synthesize --lyapunov");
   options.decay_rate = parsed.Number("--decay", 0.0, 1e6).value_or(1.0);
   options.effort_bound = parsed.Number("--effort", 0.0, 1e12, true).value_or(options.effort_bound);
+  options.region.min_damping = parsed.Number("--damping", 0.0, 0.999999).value_or(0.0);
+  options.region.max_frequency =
+      parsed.Number("--max-frequency", 0.0, 1e12, true).value_or(std::numeric_limits<double>::infinity());
   const GainTable design = lesson::MakeLessonGainTable(nodes);
   options.tracked_output = Eigen::MatrixXd(1, 2);
   options.tracked_output << 1.0, 0.0;  // the position
@@ -137,6 +142,12 @@ int RunSynthesizeLesson(const ParsedOptions& parsed) {
     j["dense_check"] = {{"passed", r.dense.passed}, {"points", r.dense.points}, {"worst_abscissa", r.dense.worst_abscissa},
                         {"worst_margin", r.dense.worst_margin}};
     j["lmi_margin"] = r.margin;
+    if (r.region.checked) {
+      j["region"] = {{"passed", r.region.passed}, {"node_worst_damping", r.region.node_worst_damping},
+                     {"node_largest_frequency", r.region.node_largest_frequency},
+                     {"table_worst_damping", r.region.table_worst_damping},
+                     {"table_largest_frequency", r.region.table_largest_frequency}};
+    }
     j["rate"] = rate;
     j["decay"] = options.decay_rate;
     j["solves"] = r.solves;

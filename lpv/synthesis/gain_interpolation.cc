@@ -53,6 +53,7 @@ struct LmiOutcome {
   VerdictReport verdict;
   double margin = 0.0;
   std::vector<Eigen::MatrixXd> Y;  // per node, when feasible
+  std::string form;                 // of the verified solution
   int solves = 0;
 };
 
@@ -72,13 +73,14 @@ std::vector<Eigen::MatrixXd> NodeMatrices(const InterpolationLmi& lmi, std::size
 // verified, the homogeneous feasibility form at the same rates.
 LmiOutcome SolveAtRates(const MatrixFunction& A, const MatrixFunction& Bu, const GainTable& table,
                         const std::vector<Eigen::MatrixXd>& K, const std::vector<bool>& varies,
-                        const std::vector<Eigen::VectorXd>& rates, LyapunovLmiOptions lmi_options, LmiSolver& solver,
-                        const InterpolationOptions& options) {
+                        const std::vector<Eigen::VectorXd>& rates, const ParameterSet& parameters,
+                        LyapunovLmiOptions lmi_options, LmiSolver& solver, const InterpolationOptions& options) {
   LmiOutcome out;
   const std::size_t nodes = table.grid().size();
   lmi_options.form = LyapunovLmiOptions::Form::kMargin;
   const InterpolationLmi lmi =
-      BuildInterpolationLmi(A, Bu, table.grid(), K, varies, rates, options.cell_samples, lmi_options);
+      BuildInterpolationLmi(A, Bu, table.grid(), K, varies, rates, options.cell_samples, lmi_options, parameters.Min(),
+                            parameters.Max());
   LmiSolution solution = solver.Solve(lmi.problem, options.solve);
   ++out.solves;
   const bool solved = solution.x.size() == lmi.problem.num_scalars();
@@ -96,17 +98,22 @@ LmiOutcome SolveAtRates(const MatrixFunction& A, const MatrixFunction& Bu, const
     out.verdict = Verify(lmi.problem, solution, options.verdict);
     if (out.verdict.verdict == Verdict::kFeasible) {
       out.margin = t_star;
+      out.form = "margin";
       out.Y = NodeMatrices(lmi, nodes, solution.x);
       return out;
     }
   }
   lmi_options.form = LyapunovLmiOptions::Form::kFeasibility;
   const InterpolationLmi feasibility =
-      BuildInterpolationLmi(A, Bu, table.grid(), K, varies, rates, options.cell_samples, lmi_options);
+      BuildInterpolationLmi(A, Bu, table.grid(), K, varies, rates, options.cell_samples, lmi_options, parameters.Min(),
+                            parameters.Max());
   const LmiSolution s = solver.Solve(feasibility.problem, options.solve);
   ++out.solves;
   out.verdict = Verify(feasibility.problem, s, options.verdict);
-  if (out.verdict.verdict == Verdict::kFeasible) out.Y = NodeMatrices(feasibility, nodes, s.x);
+  if (out.verdict.verdict == Verdict::kFeasible) {
+    out.Y = NodeMatrices(feasibility, nodes, s.x);
+    out.form = "feasibility";
+  }
   return out;
 }
 
@@ -169,37 +176,42 @@ InterpolationReport InterpolateTable(const LpvModel& model, const GainTable& tab
   // 1. At the plant's rate bounds (Y constant along unbounded-rate axes);
   // then frozen (every rate 0, Y free along every axis).
   const LyapunovBasis affine = MakeLyapunovBasis(LyapunovClass::Parse("affine"), parameters);
-  LmiOutcome outcome = SolveAtRates(*A, *Bu, table, K, affine.depends, RateVertices(affine, parameters), lmi_options,
-                                    solver, options);
+  LmiOutcome outcome = SolveAtRates(*A, *Bu, table, K, affine.depends, RateVertices(affine, parameters), parameters,
+                                    lmi_options, solver, options);
   report.solves += outcome.solves;
   bool any_rate = false;
   for (const Parameter& p : parameters.parameters()) any_rate = any_rate || p.rate().kind() != RateBoundKind::kZero;
   report.level = any_rate ? InterpolationLevel::kRateBounded : InterpolationLevel::kFrozen;
   if (outcome.Y.empty() && any_rate) {
     const std::vector<Eigen::VectorXd> zero(1, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(d)));
-    outcome = SolveAtRates(*A, *Bu, table, K, std::vector<bool>(d, true), zero, lmi_options, solver, options);
+    outcome = SolveAtRates(*A, *Bu, table, K, std::vector<bool>(d, true), zero, parameters, lmi_options, solver, options);
     report.solves += outcome.solves;
     report.level = InterpolationLevel::kFrozen;
   }
   report.lmi_verdict = outcome.verdict;
   report.lmi_margin = outcome.margin;
+  report.lmi_form = outcome.form;
 
   // 3a. The plain table's loop, certified the same way as the refined one.
   CertifyOptions certify = options.certify;
   certify.decay_rate = options.decay_rate;
   report.plain = Certify(*plain_loop, parameters, solver, certify);
   report.solves += report.plain.solves;
-  if (options.falsify) report.plain_falsify = Falsify(*plain_loop, ScheduleSpace::FromParameters(parameters, options.falsifier.rate), options.falsifier);
+  if (options.falsify) {
+    report.plain_falsify =
+        Falsify(*plain_loop, ScheduleSpace::FromParameters(parameters, options.falsifier.rate), options.falsifier);
+    report.falsified = true;
+  }
 
   std::ostringstream out;
   if (outcome.Y.empty()) {
     report.level = InterpolationLevel::kNone;
     report.verdict = outcome.verdict.verdict == Verdict::kInfeasible ? Verdict::kInfeasible : Verdict::kUnknown;
-    report.falsified = options.falsify;
     out << VerdictName(report.verdict) << ": "
         << (report.verdict == Verdict::kInfeasible
-                ? "no nodal Y makes the node gains' interpolation stable even for frozen parameters ("
-                : "the interpolation LMI was not solved (")
+                ? "no stability-preserving interpolation: the interpolation LMI (W_c = K_c Y_c, at its samples, decay " +
+                      FormatNumber(options.decay_rate) + ") has no solution even for frozen parameters ("
+                : std::string("the interpolation LMI was not solved ("))
         << outcome.verdict.summary << "); plain interpolation: " << report.plain.summary;
     report.summary = out.str();
     return report;
@@ -207,6 +219,14 @@ InterpolationReport InterpolateTable(const LpvModel& model, const GainTable& tab
   report.Y = outcome.Y;
 
   // 2. K = W Y^-1 on the refined axes.
+  double refined_nodes = 1.0;
+  for (std::size_t j = 0; j < grid.dims(); ++j) {
+    refined_nodes *= static_cast<double>(grid.extent(j) - 1) * options.table_subdivisions + 1.0;
+  }
+  if (refined_nodes > 1e6) {
+    ThrowInputError(kSource, "table_subdivisions", "the refined table would have " + FormatNumber(refined_nodes) +
+                                                       " nodes (more than 1000000)");
+  }
   const RectilinearGrid refined(RefinedAxes(grid, options.table_subdivisions), "refined interpolation nodes");
   std::vector<GainNode> nodes;
   for (std::size_t f = 0; f < refined.size(); ++f) {
@@ -246,11 +266,11 @@ InterpolationReport InterpolateTable(const LpvModel& model, const GainTable& tab
   if (options.falsify) {
     report.preserved_falsify =
         Falsify(*preserved_loop, ScheduleSpace::FromParameters(parameters, options.falsifier.rate), options.falsifier);
-    report.falsified = true;
   }
   report.verdict = report.preserved.verdict;
-  out << VerdictName(report.verdict) << ": nodal Y found (" << InterpolationLevelName(report.level) << ", LMI margin "
-      << FormatNumber(report.lmi_margin) << "); K = W Y^-1 tabulated at " << refined.size() << " nodes (given "
+  out << VerdictName(report.verdict) << ": nodal Y found (" << InterpolationLevelName(report.level) << ", "
+      << (report.lmi_form == "margin" ? "LMI margin " + FormatNumber(report.lmi_margin) : std::string("feasibility form"))
+      << "); K = W Y^-1 tabulated at " << refined.size() << " nodes (given "
       << grid.size() << ", node gains kept to " << FormatNumber(report.node_deviation) << ", largest ||K|| "
       << FormatNumber(report.largest_gain_refined) << " vs " << FormatNumber(report.largest_gain_given)
       << " at the nodes); preserved: " << report.preserved.summary << "; plain: " << report.plain.summary;

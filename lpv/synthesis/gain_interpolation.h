@@ -41,7 +41,9 @@ namespace lpv {
 
 /// Options of InterpolateTable (defaults here only).
 struct InterpolationOptions {
-  int cell_samples = 8;          ///< LMI sample intervals per cell axis (1..1000)
+  /// LMI sample intervals per cell axis (1..1000; intervals + 1 samples,
+  /// both ends included; edge cells also reach out to the parameter box).
+  int cell_samples = 8;
   int table_subdivisions = 8;    ///< each node interval of the output table split into this many (1..1000)
   double decay_rate = 0.0;       ///< alpha [1/s] imposed on the interpolation LMI and the certificates
   double condition_bound = 1e4;  ///< kappa: I / kappa <= Y_c <= I in the margin form
@@ -70,12 +72,17 @@ enum class InterpolationLevel {
 const char* InterpolationLevelName(InterpolationLevel level);
 
 struct InterpolationReport {
-  /// Of the refined table's certification; infeasible when no nodal Y
-  /// exists (verified certificate), unknown when the LMI was not solved.
+  /// Of the refined table's certification (feasible: over the whole set
+  /// at the plant's rates). Without a refined table (level kNone):
+  /// infeasible when the interpolation LMI is proven infeasible at its
+  /// samples even for frozen parameters (verified certificate; the plain
+  /// table may still be certified, see `plain`), unknown when it was not
+  /// solved.
   Verdict verdict = Verdict::kUnknown;
   InterpolationLevel level = InterpolationLevel::kNone;
   VerdictReport lmi_verdict;  ///< of the last interpolation LMI solved
-  double lmi_margin = 0.0;    ///< its t* (0 for the feasibility form)
+  double lmi_margin = 0.0;    ///< its t* (the margin form's; verified at t*/2), 0 otherwise
+  std::string lmi_form;       ///< "margin", "feasibility" (Y_c >= I, N >= I) or "" (none)
   std::vector<Eigen::MatrixXd> Y;  ///< per node of the input table (first axis slowest)
   /// The refined table (null when level is kNone).
   std::shared_ptr<const GainTable> table;
@@ -85,15 +92,18 @@ struct InterpolationReport {
   double largest_gain_refined = 0.0;  ///< over the refined table's nodes
   CertifyReport plain;      ///< the input table's loop (plain interpolation)
   CertifyReport preserved;  ///< the refined table's loop
-  bool falsified = false;   ///< options.falsify: the reports below were run
+  /// options.falsify: plain_falsify was run, and preserved_falsify too
+  /// when there is a refined table.
+  bool falsified = false;
   FalsifyReport plain_falsify, preserved_falsify;
   int solves = 0;
   std::string summary;
 };
 
 /// See the file comment. `model` needs Bu and a parameter box; `table` must
-/// match it (lpv::CheckTableMatchesModel). Throws InputError for those and
-/// for invalid options.
+/// match it (lpv::CheckTableMatchesModel). Throws InputError for those, for
+/// invalid options, and for problems too large (more than 200000 LMI
+/// blocks, or a refined table of more than 10^6 nodes).
 InterpolationReport InterpolateTable(const LpvModel& model, const GainTable& table, LmiSolver& solver,
                                      const InterpolationOptions& options);
 

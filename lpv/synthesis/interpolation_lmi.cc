@@ -83,18 +83,40 @@ std::vector<std::vector<std::size_t>> GridCells(const RectilinearGrid& grid) {
 }
 
 std::vector<Eigen::VectorXd> CellSamples(const RectilinearGrid& grid, const std::vector<std::size_t>& lower,
-                                         int intervals) {
+                                         int intervals, const Eigen::VectorXd& box_lo, const Eigen::VectorXd& box_hi) {
   if (intervals < 1) throw std::invalid_argument("CellSamples: intervals must be >= 1");
   if (lower.size() != grid.dims()) throw std::invalid_argument("CellSamples: lower needs one entry per axis");
+  const bool box = box_lo.size() > 0 || box_hi.size() > 0;
+  if (box && (static_cast<std::size_t>(box_lo.size()) != grid.dims() ||
+              static_cast<std::size_t>(box_hi.size()) != grid.dims())) {
+    throw std::invalid_argument("CellSamples: the box needs one bound per axis");
+  }
   std::vector<Eigen::VectorXd> points(1, Eigen::VectorXd(0));
   for (std::size_t j = 0; j < grid.dims(); ++j) {
     const std::vector<double>& p = grid.axis(j).points;
+    const Eigen::Index ji = static_cast<Eigen::Index>(j);
     std::vector<double> values;
+    auto span = [&](double lo, double hi, bool last) {  // [lo, hi) or [lo, hi]
+      for (int k = 0; k < intervals; ++k) values.push_back(lo + (hi - lo) * k / intervals);
+      if (last) values.push_back(hi);
+    };
     if (p.size() == 1) {
-      values.push_back(p[0]);
+      if (lower[j] != 0) throw std::invalid_argument("CellSamples: cell index out of range");
+      if (box && box_lo(ji) < box_hi(ji)) {
+        span(box_lo(ji), box_hi(ji), true);
+      } else {
+        values.push_back(p[0]);
+      }
     } else {
+      if (lower[j] + 1 >= p.size()) throw std::invalid_argument("CellSamples: cell index out of range");
       const double lo = p[lower[j]], hi = p[lower[j] + 1];
-      for (int k = 0; k <= intervals; ++k) values.push_back(k == intervals ? hi : lo + (hi - lo) * k / intervals);
+      // Edge cells reach out to the box (the runtime clamps rho to the grid
+      // there, so K and Y are constant while the plant still varies).
+      if (box && lower[j] == 0 && box_lo(ji) < lo) span(box_lo(ji), lo, false);
+      span(lo, hi, true);
+      if (box && lower[j] + 2 == p.size() && box_hi(ji) > hi) {
+        for (int k = 1; k <= intervals; ++k) values.push_back(k == intervals ? box_hi(ji) : hi + (box_hi(ji) - hi) * k / intervals);
+      }
     }
     std::vector<Eigen::VectorXd> next;
     for (const Eigen::VectorXd& prefix : points) {
@@ -112,7 +134,8 @@ std::vector<Eigen::VectorXd> CellSamples(const RectilinearGrid& grid, const std:
 InterpolationLmi BuildInterpolationLmi(const MatrixFunction& A, const MatrixFunction& Bu, const RectilinearGrid& grid,
                                        const std::vector<Eigen::MatrixXd>& K, const std::vector<bool>& varies,
                                        const std::vector<Eigen::VectorXd>& rate_vertices, int intervals,
-                                       const LyapunovLmiOptions& options) {
+                                       const LyapunovLmiOptions& options, const Eigen::VectorXd& box_lo,
+                                       const Eigen::VectorXd& box_hi) {
   const std::size_t d = grid.dims();
   if (A.rows() != A.cols() || A.rows() < 1 || Bu.rows() != A.rows() || Bu.cols() < 1) {
     ThrowInputError(kSource, "A, Bu", "need A n x n and Bu n x m with n, m >= 1");
@@ -142,6 +165,26 @@ InterpolationLmi BuildInterpolationLmi(const MatrixFunction& A, const MatrixFunc
     }
   }
   if (intervals < 1 || intervals > 1000) ThrowInputError(kSource, "intervals", "must be in 1..1000");
+  const bool box = box_lo.size() > 0 || box_hi.size() > 0;
+  if (box) {
+    if (static_cast<std::size_t>(box_lo.size()) != d || static_cast<std::size_t>(box_hi.size()) != d ||
+        !box_lo.allFinite() || !box_hi.allFinite()) {
+      ThrowInputError(kSource, "box", "needs finite lower and upper bounds, one per grid axis");
+    }
+    for (std::size_t j = 0; j < d; ++j) {
+      const Eigen::Index ji = static_cast<Eigen::Index>(j);
+      if (box_lo(ji) > grid.axis(j).points.front() || box_hi(ji) < grid.axis(j).points.back()) {
+        ThrowInputError(kSource, "box", "must contain the grid (axis " + grid.axis(j).name + ")");
+      }
+    }
+  }
+  // Problem size: cells x samples per cell x rate vertices LMIs.
+  double blocks = static_cast<double>(rate_vertices.size());
+  for (std::size_t j = 0; j < d; ++j) blocks *= (grid.extent(j) > 1 ? grid.extent(j) + 2.0 : 1.0) * (intervals + 1.0);
+  if (blocks > 2e5) {
+    ThrowInputError(kSource, "intervals", "the LMI would have about " + FormatNumber(blocks) +
+                                               " blocks (more than 200000): use fewer sample intervals");
+  }
   if (!(options.decay_rate >= 0.0) || !std::isfinite(options.decay_rate)) {
     ThrowInputError(kSource, "decay_rate", "must be finite and >= 0", FormatNumber(options.decay_rate));
   }
@@ -179,10 +222,27 @@ InterpolationLmi BuildInterpolationLmi(const MatrixFunction& A, const MatrixFunc
     lmi.node_variable.push_back(it->second);
   }
   if (margin) lmi.t = problem.AddScalar("t");
-  double largest = 0.0;
+  double largest = 0.0, largest_rate = 0.0;
   for (const std::vector<std::size_t>& cell : GridCells(grid)) {
-    for (const Eigen::VectorXd& rho : CellSamples(grid, cell, intervals)) {
-      const CellWeights weights = NodalWeights(grid, cell, rho);
+    for (const Eigen::VectorXd& rho : CellSamples(grid, cell, intervals, box_lo, box_hi)) {
+      // Outside the grid the weights are those of the clamped point and do
+      // not change along the clamped axes.
+      Eigen::VectorXd clamped = rho;
+      std::vector<bool> outside(d, false);
+      for (std::size_t j = 0; j < d; ++j) {
+        const Eigen::Index ji = static_cast<Eigen::Index>(j);
+        const std::vector<double>& p = grid.axis(j).points;
+        if (rho(ji) < p.front() || rho(ji) > p.back()) {
+          clamped(ji) = std::min(std::max(rho(ji), p.front()), p.back());
+          outside[j] = true;
+        }
+      }
+      CellWeights weights = NodalWeights(grid, cell, clamped);
+      for (Eigen::VectorXd& g : weights.gradient) {
+        for (std::size_t j = 0; j < d; ++j) {
+          if (outside[j]) g(static_cast<Eigen::Index>(j)) = 0.0;
+        }
+      }
       const Eigen::MatrixXd a = A.Evaluate(rho), b = Bu.Evaluate(rho);
       const std::string label = PointLabel(options.parameter_names, rho);
       if (!a.allFinite() || !b.allFinite()) ThrowInputError(kSource, "A, Bu", "non-finite entry at " + label);
@@ -201,10 +261,13 @@ InterpolationLmi BuildInterpolationLmi(const MatrixFunction& A, const MatrixFunc
       }
       for (const Eigen::VectorXd& v : rate_vertices) {
         LmiExpression inner = frozen;
+        double rate_norm = 0.0;  // bounds ||rate term|| for Y_c <= I
         for (std::size_t c = 0; c < weights.nodes.size(); ++c) {
           const double r = weights.gradient[c].dot(v);
+          rate_norm += std::abs(r);
           if (r != 0.0) inner -= r * problem.Var(lmi.Y[lmi.node_variable[weights.nodes[c]]]);
         }
+        largest_rate = std::max(largest_rate, rate_norm);
         LmiExpression N = -inner;
         if (margin) N -= problem.Scaled(lmi.t, I);
         problem.AddLmi("interpolation at " + label + " in cell " + IndexLabel(cell) + (v.size() > 0 ? ", " + RateLabel(v) : ""),
@@ -212,7 +275,9 @@ InterpolationLmi BuildInterpolationLmi(const MatrixFunction& A, const MatrixFunc
       }
     }
   }
-  if (margin) AddMarginObjective(problem, lmi.t, 2.0 * largest + 2.0 * options.decay_rate + 1.0);
+  // A cap above any attainable t: ||N|| <= 2 max ||A - Bu K_c|| + 2 alpha +
+  // the rate term's bound when every Y_c <= I.
+  if (margin) AddMarginObjective(problem, lmi.t, 2.0 * largest + 2.0 * options.decay_rate + largest_rate + 1.0);
   return lmi;
 }
 

@@ -26,7 +26,8 @@
 // condition holds in every closed cell with that cell's derivative (on a
 // node where rho stays, rho' = 0 and both cells' conditions hold). The
 // condition is imposed at a lattice of samples in every cell (both ends
-// included); what the runtime finally runs is certified separately
+// included), so it is a sampled condition, not one over the whole cell;
+// what the runtime finally runs is certified over the whole set separately
 // (gain_interpolation.h).
 #ifndef LPV_SYNTHESIS_INTERPOLATION_LMI_H_
 #define LPV_SYNTHESIS_INTERPOLATION_LMI_H_
@@ -60,9 +61,14 @@ std::vector<std::vector<std::size_t>> GridCells(const RectilinearGrid& grid);
 
 /// Sample points of a cell: `intervals` + 1 equally spaced values per axis
 /// with more than one point (both ends included), product, first axis
-/// slowest.
+/// slowest. With a box (box_lo, box_hi: one bound per axis, containing the
+/// grid; empty: none), cells at the grid's edge also reach out to the box
+/// (`intervals` more values on each side where the box is wider), and a
+/// one-point axis spans the box. std::invalid_argument for a wrong size or
+/// index.
 std::vector<Eigen::VectorXd> CellSamples(const RectilinearGrid& grid, const std::vector<std::size_t>& lower,
-                                         int intervals);
+                                         int intervals, const Eigen::VectorXd& box_lo = Eigen::VectorXd(),
+                                         const Eigen::VectorXd& box_hi = Eigen::VectorXd());
 
 struct InterpolationLmi {
   LmiProblem problem;
@@ -79,7 +85,11 @@ struct InterpolationLmi {
 /// slowest), `varies[j]` (Y may depend on axis j: its rate is bounded; an
 /// axis with an unbounded rate keeps Y constant along it), the rate
 /// vertices (grid.dims() entries each, zero on axes where Y does not vary)
-/// and `intervals` >= 1 sample intervals per cell axis.
+/// and `intervals` >= 1 sample intervals per cell axis, over the box
+/// (box_lo, box_hi; empty: the grid's box) with the samples of CellSamples:
+/// outside the grid the runtime clamps rho, so Y and K are those of the
+/// clamped point with dY/drho_j = 0 along the clamped axes, while A and Bu
+/// are evaluated at rho itself.
 ///  - kMargin: max t s.t. I / kappa <= Y_c <= I, N >= t I at every sample
 ///    and rate vertex, t <= cap (t is a margin on the scale of Y <= I).
 ///  - kFeasibility: Y_c >= I, N >= I: homogeneous, so infeasible exactly
@@ -87,11 +97,14 @@ struct InterpolationLmi {
 /// LMI names: "Y >= I/kappa at <node>" and "Y <= I at <node>" (kMargin),
 /// "Y >= I at <node>" (kFeasibility), "interpolation
 /// at <s> in cell <c>, rate <v>", "t <= cap". Throws InputError (source
-/// "interpolation LMI") for size mismatches, non-finite data or options.
+/// "interpolation LMI") for size mismatches, non-finite data or options, a
+/// box that does not contain the grid, or more than 200000 LMI blocks.
 InterpolationLmi BuildInterpolationLmi(const MatrixFunction& A, const MatrixFunction& Bu, const RectilinearGrid& grid,
                                        const std::vector<Eigen::MatrixXd>& K, const std::vector<bool>& varies,
                                        const std::vector<Eigen::VectorXd>& rate_vertices, int intervals,
-                                       const LyapunovLmiOptions& options = {});
+                                       const LyapunovLmiOptions& options = {},
+                                       const Eigen::VectorXd& box_lo = Eigen::VectorXd(),
+                                       const Eigen::VectorXd& box_hi = Eigen::VectorXd());
 
 }  // namespace lpv
 

@@ -13,7 +13,8 @@ constexpr const char* kSource = "synthesis LMI";
 StateFeedbackLmi BuildStateFeedbackLmi(const MatrixFunction& A, const MatrixFunction& Bu, const LyapunovBasis& basis,
                                        const std::vector<Eigen::VectorXd>& samples,
                                        const std::vector<Eigen::VectorXd>& rate_vertices,
-                                       const LyapunovLmiOptions& options, double effort_bound) {
+                                       const LyapunovLmiOptions& options, double effort_bound,
+                                       const PoleRegion& region) {
   if (samples.empty()) ThrowInputError(kSource, "samples", "no sample points");
   if (rate_vertices.empty()) ThrowInputError(kSource, "rate_vertices", "no rate vertices");
   if (A.rows() != A.cols() || A.rows() < 1 || Bu.rows() != A.rows() || Bu.cols() < 1) {
@@ -30,6 +31,12 @@ StateFeedbackLmi BuildStateFeedbackLmi(const MatrixFunction& A, const MatrixFunc
   }
   if (!(effort_bound > 0.0) || !std::isfinite(effort_bound)) {
     ThrowInputError(kSource, "effort_bound", "must be finite and > 0", FormatNumber(effort_bound));
+  }
+  if (!(region.min_damping >= 0.0 && region.min_damping < 1.0)) {
+    ThrowInputError(kSource, "min_damping", "must be in [0, 1)", FormatNumber(region.min_damping));
+  }
+  if (!(region.max_frequency > 0.0)) {
+    ThrowInputError(kSource, "max_frequency", "must be > 0 (inf: none)", FormatNumber(region.max_frequency));
   }
   const bool margin = options.form == LyapunovLmiOptions::Form::kMargin;
   const int n = static_cast<int>(A.rows()), m = static_cast<int>(Bu.cols());
@@ -84,6 +91,25 @@ StateFeedbackLmi BuildStateFeedbackLmi(const MatrixFunction& A, const MatrixFunc
     if (!a.allFinite() || !b.allFinite()) ThrowInputError(kSource, "A, Bu", "non-finite entry at " + label);
     largest = std::max(largest, a.norm());
     const LmiExpression BW = b * W;
+    if (region.active()) {
+      // A_cl Y = A Y - Bu W at this sample; the region LMIs F < 0 as -F.
+      const LmiExpression AclY = a * Y - BW;
+      const LmiExpression S = AclY + AclY.Transposed(), D = AclY - AclY.Transposed();
+      auto add_region = [&](const std::string& name, LmiExpression F) {
+        const int size = static_cast<int>(F.rows());
+        LmiExpression G = -F;
+        if (margin) G -= problem.Scaled(lmi.t, Eigen::MatrixXd::Identity(size, size));
+        problem.AddLmi(name + " at " + label, G, margin ? 0.0 : 1.0, role);
+      };
+      if (region.min_damping > 0.0) {
+        const double c = region.min_damping, sn = std::sqrt(1.0 - c * c);
+        add_region("damping", LmiExpression::Block({{sn * S, c * D}, {-c * D, sn * S}}));
+      }
+      if (std::isfinite(region.max_frequency)) {
+        const double r = region.max_frequency;
+        add_region("frequency", LmiExpression::Block({{-r * Y, AclY}, {AclY.Transposed(), -r * Y}}));
+      }
+    }
     for (const Eigen::VectorXd& v : rate_vertices) {
       if (static_cast<std::size_t>(v.size()) != basis.dims() || !v.allFinite()) {
         ThrowInputError(kSource, "rate_vertices", "each must have " + std::to_string(basis.dims()) + " finite entries");

@@ -16,6 +16,8 @@
 #define LPV_SYNTHESIS_STATE_FEEDBACK_LMI_H_
 
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "lpv/analysis/lyapunov_basis.h"
@@ -24,6 +26,26 @@
 #include "lpv/lmi/lmi_problem.h"
 
 namespace lpv {
+
+/// A pole region imposed on every frozen closed loop at the samples (an LMI
+/// region of Chilali & Gahinet, "H-infinity design with pole placement
+/// constraints: an LMI approach", IEEE TAC 41(3), 1996): with A_cl = A -
+/// Bu K and Y = Y(rho_s),
+///  - damping zeta >= min_damping (the sector |arg(-lambda)| <= theta,
+///    cos theta = min_damping):
+///      [[sin(theta) S, cos(theta) D], [-cos(theta) D, sin(theta) S]] < 0,
+///    S = A_cl Y + Y A_cl', D = A_cl Y - Y A_cl';
+///  - natural frequency |lambda| <= max_frequency (the disk of that radius
+///    about 0): [[-r Y, A_cl Y], [Y A_cl', -r Y]] < 0.
+/// Both are affine in Y and W = K Y. They place the poles of each frozen
+/// loop (at the samples; the dense check looks between them), which is
+/// what coordinated node designs mean (lesson §4), not the poles of the
+/// time-varying loop.
+struct PoleRegion {
+  double min_damping = 0.0;  ///< in [0, 1); 0: no sector
+  double max_frequency = std::numeric_limits<double>::infinity();  ///< [rad/s] > 0; inf: no disk
+  bool active() const { return min_damping > 0.0 || std::isfinite(max_frequency); }
+};
 
 struct StateFeedbackLmi {
   LmiProblem problem;
@@ -42,13 +64,17 @@ struct StateFeedbackLmi {
 /// which contains the unit ball since Y >= I; hence ||K(rho_s)||_2 <= mu.
 /// It also keeps the margin problem bounded. LMI names: "Y >= I at <s>",
 /// "Y <= kappa I at <s>", "effort at <s>", "synthesis at <s>, rate <v>",
-/// "t <= cap". Throws InputError (source
+/// "t <= cap", and for a pole region "damping at <s>", "frequency at <s>"
+/// (in the kMargin form as -F >= t I, so that the margin also keeps the
+/// poles strictly inside; kFeasibility: -F >= I). Throws InputError (source
 /// "synthesis LMI") for no samples or vertices, size mismatches, non-finite
-/// data or invalid options.
+/// data or invalid options (a region with min_damping outside [0, 1) or
+/// max_frequency not > 0).
 StateFeedbackLmi BuildStateFeedbackLmi(const MatrixFunction& A, const MatrixFunction& Bu, const LyapunovBasis& basis,
                                        const std::vector<Eigen::VectorXd>& samples,
                                        const std::vector<Eigen::VectorXd>& rate_vertices,
-                                       const LyapunovLmiOptions& options = {}, double effort_bound = 1e3);
+                                       const LyapunovLmiOptions& options = {}, double effort_bound = 1e3,
+                                       const PoleRegion& region = {});
 
 }  // namespace lpv
 

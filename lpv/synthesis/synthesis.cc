@@ -62,6 +62,12 @@ void SynthesisOptions::Check() const {
   if (!(effort_bound > 0.0) || !std::isfinite(effort_bound)) {
     ThrowInputError(kSource, "effort_bound", "must be finite and > 0", FormatNumber(effort_bound));
   }
+  if (!(region.min_damping >= 0.0 && region.min_damping < 1.0)) {
+    ThrowInputError(kSource, "min_damping", "must be in [0, 1)", FormatNumber(region.min_damping));
+  }
+  if (!(region.max_frequency > 0.0)) {
+    ThrowInputError(kSource, "max_frequency", "must be > 0", FormatNumber(region.max_frequency));
+  }
   if (min_axis_samples < 2 || min_axis_samples > 1000) ThrowInputError(kSource, "min_axis_samples", "must be in 2..1000");
   if (dense_subdivisions < 1 || dense_subdivisions > 1000) ThrowInputError(kSource, "dense_subdivisions", "must be in 1..1000");
 }
@@ -108,7 +114,8 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
   lmi_options.decay_rate = options.decay_rate;
   lmi_options.condition_bound = options.condition_bound;
   lmi_options.parameter_names = names;
-  StateFeedbackLmi lmi = BuildStateFeedbackLmi(*A, *Bu, report.basis, report.nodes, rates, lmi_options, options.effort_bound);
+  StateFeedbackLmi lmi = BuildStateFeedbackLmi(*A, *Bu, report.basis, report.nodes, rates, lmi_options,
+                                               options.effort_bound, options.region);
   LmiSolution solution = solver.Solve(lmi.problem, options.solve);
   ++report.solves;
   report.solver = solution.solver;
@@ -129,7 +136,8 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
     // the class exists at the samples (whatever its gains); when one does,
     // its Y and W are the design.
     lmi_options.form = LyapunovLmiOptions::Form::kFeasibility;
-    const StateFeedbackLmi feasibility = BuildStateFeedbackLmi(*A, *Bu, report.basis, report.nodes, rates, lmi_options);
+    const StateFeedbackLmi feasibility =
+        BuildStateFeedbackLmi(*A, *Bu, report.basis, report.nodes, rates, lmi_options, 1e3, options.region);
     const LmiSolution s = solver.Solve(feasibility.problem, options.solve);
     ++report.solves;
     report.lmi_verdict = Verify(feasibility.problem, s, options.verdict);
@@ -157,9 +165,11 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
     if (tracking) {
       // Unit DC gain r -> C x of x' = (A - Bu K) x + Bu Kr r.
       const Eigen::MatrixXd b = Bu->Evaluate(rho);
-      const Eigen::MatrixXd dc = options.tracked_output * (b * K - A->Evaluate(rho)).fullPivLu().solve(b);
+      const Eigen::FullPivLU<Eigen::MatrixXd> loop(b * K - A->Evaluate(rho));
+      const Eigen::MatrixXd dc = loop.isInvertible() ? Eigen::MatrixXd(options.tracked_output * loop.solve(b))
+                                                     : Eigen::MatrixXd();
       const Eigen::FullPivLU<Eigen::MatrixXd> lu(dc);
-      if (!dc.allFinite() || !lu.isInvertible()) {
+      if (!loop.isInvertible() || !dc.allFinite() || !lu.isInvertible()) {
         ThrowInputError(kSource, "tracked_output", "the frozen loop's DC gain to the tracked output is singular at " +
                                                        PointLabel(names, rho));
       }
@@ -201,6 +211,12 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
       report.dense.worst_abscissa = abscissa;
       report.dense.worst_point = rho;
     }
+    if (Acl.allFinite()) {
+      for (const Mode& mode : Modes(Acl)) {
+        report.dense.worst_damping = std::min(report.dense.worst_damping, mode.damping);
+        report.dense.largest_frequency = std::max(report.dense.largest_frequency, mode.natural_frequency);
+      }
+    }
     for (const Eigen::VectorXd& v : rates) {
       Eigen::MatrixXd Ydot = Eigen::MatrixXd::Zero(Y.rows(), Y.cols());
       for (std::size_t j = 0; j < d; ++j) {
@@ -216,6 +232,28 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
     }
   }
   report.dense.passed = report.dense.worst_abscissa < -options.decay_rate + 1e-12 && report.dense.worst_margin > 0.0;
+  // The pole region, by eigenvalues: at the nodes, and for the tabulated
+  // loop between them.
+  if (options.region.active()) {
+    RegionCheck& rc = report.region;
+    rc.checked = true;
+    const MatrixFunctionPtr K_table = GainFunction(*report.table);
+    for (const Eigen::VectorXd& rho : ProductPoints(Refined(report.node_axes, options.dense_subdivisions))) {
+      for (const Mode& mode : Modes(A->Evaluate(rho) - Bu->Evaluate(rho) * K_table->Evaluate(rho))) {
+        rc.table_worst_damping = std::min(rc.table_worst_damping, mode.damping);
+        rc.table_largest_frequency = std::max(rc.table_largest_frequency, mode.natural_frequency);
+      }
+    }
+    for (std::size_t k = 0; k < report.nodes.size(); ++k) {
+      const Eigen::VectorXd& rho = report.nodes[k];
+      for (const Mode& mode : Modes(A->Evaluate(rho) - Bu->Evaluate(rho) * report.K[k])) {
+        rc.node_worst_damping = std::min(rc.node_worst_damping, mode.damping);
+        rc.node_largest_frequency = std::max(rc.node_largest_frequency, mode.natural_frequency);
+      }
+    }
+    rc.passed = rc.node_worst_damping >= options.region.min_damping - 1e-9 &&
+                rc.node_largest_frequency <= options.region.max_frequency * (1.0 + 1e-9);
+  }
   // The loop the runtime runs, certified independently.
   CertifyOptions certify = options.certify;
   certify.lyapunov = options.lyapunov;
@@ -231,7 +269,14 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
       << ", largest ||K|| " << FormatNumber(largest_gain) << "); dense check of A - Bu W Y^-1 with P = Y^-1 at "
       << report.dense.points << " points: " << (report.dense.passed ? "passed" : "FAILED") << " (worst abscissa "
       << FormatNumber(report.dense.worst_abscissa) << " 1/s, worst margin " << FormatNumber(report.dense.worst_margin)
-      << "); the tabulated loop as the runtime interpolates it: " << report.closed_loop.summary;
+      << ")";
+  if (report.region.checked) {
+    out << "; pole region at the nodes " << (report.region.passed ? "met" : "NOT MET") << " (damping >= "
+        << FormatNumber(report.region.node_worst_damping) << ", |lambda| <= " << FormatNumber(report.region.node_largest_frequency)
+        << " rad/s; tabulated loop between nodes: damping >= " << FormatNumber(report.region.table_worst_damping)
+        << ", |lambda| <= " << FormatNumber(report.region.table_largest_frequency) << " rad/s)";
+  }
+  out << "; the tabulated loop as the runtime interpolates it: " << report.closed_loop.summary;
   report.summary = out.str();
   return report;
 }

@@ -26,6 +26,7 @@
 #include "lpv/lmi/verdict.h"
 #include "lpv/model/lpv_model.h"
 #include "lpv/schedule/gain_table.h"
+#include "lpv/synthesis/state_feedback_lmi.h"
 
 namespace lpv {
 
@@ -39,6 +40,9 @@ struct SynthesisOptions {
   /// controller meets it, the feasibility form's controller (no bound) is
   /// used and the report says so.
   double effort_bound = 100.0;
+  /// Damping and natural-frequency bounds on every frozen loop at the nodes
+  /// (state_feedback_lmi.h; default none).
+  PoleRegion region;
   int min_axis_samples = 5;      ///< sample and node axes (SampleAxes)
   int dense_subdivisions = 8;    ///< of each node interval, for the dense check
   LmiSolveOptions solve;
@@ -65,6 +69,23 @@ struct SynthesisDenseCheck {
   /// -inf where Y is not positive definite or the data are not finite.
   double worst_margin = 0.0;
   Eigen::VectorXd worst_point;
+  /// Over the modes of A - Bu W Y^-1 at the dense points: the smallest
+  /// damping ratio and the largest natural frequency [rad/s].
+  double worst_damping = 1.0;
+  double largest_frequency = 0.0;
+};
+
+/// The pole region (options.region) checked on the frozen loops by their
+/// eigenvalues, independently of the LMI: at the nodes (what the LMI
+/// imposes; `passed` is about these, with a 1e-9 allowance for rounding),
+/// and over the dense points for the tabulated loop as the runtime
+/// interpolates it (reported, not required: between the nodes the poles
+/// move).
+struct RegionCheck {
+  bool checked = false;  ///< options.region is active
+  bool passed = false;
+  double node_worst_damping = 1.0, node_largest_frequency = 0.0;
+  double table_worst_damping = 1.0, table_largest_frequency = 0.0;
 };
 
 struct SynthesisReport {
@@ -81,6 +102,7 @@ struct SynthesisReport {
   std::vector<Eigen::MatrixXd> K;      ///< at the nodes
   std::shared_ptr<const GainTable> table;
   SynthesisDenseCheck dense;
+  RegionCheck region;
   CertifyReport closed_loop;  ///< the tabulated loop's certification
   std::string solver;
   int solves = 0;

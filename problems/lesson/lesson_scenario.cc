@@ -67,9 +67,7 @@ LessonScenario::LessonScenario(LessonScenarioOptions options) : options_(std::mo
                       "must have one axis 'rho', 2 states, 1 input and 1 reference");
     }
     const std::vector<double>& points = table->grid().axis(0).points;
-    if (points.front() < kEnvelopeMin || points.back() > kEnvelopeMax) {
-      ThrowInputError(source, "grid", "must lie inside the envelope [0, 1]");
-    }
+    ValidateLessonNodes(points, source);
     options_.nodes = points;
     for (std::size_t i = 0; i < points.size(); ++i) {
       const GainNode& node = table->node(i);

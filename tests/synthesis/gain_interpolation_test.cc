@@ -61,9 +61,11 @@ TEST(InterpolationTest, PreservesStabilityWherePlainInterpolationFails) {
     const InterpolationReport r = InterpolateTable(problem.model, table, *solver, o);
     ASSERT_EQ(r.verdict, Verdict::kFeasible) << solver->name() << ": " << r.summary;
     EXPECT_EQ(r.level, InterpolationLevel::kRateBounded);
-    // The LMI's optimum against CVXOPT 1.3 on the same LMI (9 samples per
-    // cell, I/1e4 <= Y_c <= I): t* = 0.15699736; 1e-6 relative covers both
-    // solvers' default tolerances (1e-8 here, ~1e-7 for CVXOPT).
+    // The LMI's optimum against CVXOPT 1.3 on the same LMI (8 intervals, 9
+    // samples per cell, I/1e4 <= Y_c <= I;
+    // notebooks/interpolation_cross_check.py): t* = 0.15699736; 1e-6
+    // relative covers both solvers' default tolerances (1e-8 here, ~1e-7
+    // for CVXOPT).
     EXPECT_NEAR(r.lmi_margin, 0.15699736, 1e-6 * 0.157) << solver->name();
     EXPECT_EQ(r.preserved.guarantee, CertificateGuarantee::kWholeSetRefinement);
     EXPECT_TRUE(r.preserved.frozen.stable);
@@ -94,9 +96,9 @@ TEST(InterpolationTest, PreservesStabilityWherePlainInterpolationFails) {
 }
 
 TEST(InterpolationTest, FallsBackToFrozenStabilityAboveTheCertifiableRate) {
-  // At |rho'| <= 5 /s no nodal Y exists with the rate term (the LMI's
-  // margin is negative: CVXOPT on the same LMI puts the threshold at
-  // 0.596 /s), but one does for frozen parameters.
+  // At |rho'| <= 5 /s no nodal Y exists with the rate term (CVXOPT puts
+  // the largest feasible rate of this LMI at 0.596 /s with 21 samples per
+  // cell), but one does for frozen parameters.
   const LpvProblem problem = WithRate(5.0);
   InterpolationOptions o;
   o.falsify = false;
@@ -125,6 +127,24 @@ TEST(InterpolationTest, UnstableNodeHasNoInterpolationWithAVerifiedCertificate) 
   }
 }
 
+TEST(InterpolationTest, TwoParameterTableKeepsItsCertificate) {
+  // The gridded pitch axis (airspeed x altitude, 3 x 2 nodes, both rates
+  // bounded): plain interpolation is already certified; the refined table
+  // (17 x 9 nodes) keeps the node gains and is certified too.
+  const LpvProblem problem = LoadProblemFile(testing_support::ProblemPath("gridded_pitch_axis.json"));
+  const GainTable table = GainTable::Load(testing_support::ProblemPath("gridded_pitch_axis_table.json"));
+  InterpolationOptions o;
+  o.falsify = false;
+  const auto solver = MakeIpoptSolver();
+  const InterpolationReport r = InterpolateTable(problem.model, table, *solver, o);
+  ASSERT_TRUE(r.table) << r.summary;
+  EXPECT_EQ(r.level, InterpolationLevel::kRateBounded);
+  EXPECT_EQ(r.table->grid().size(), 17u * 9u);
+  EXPECT_LT(r.node_deviation, 1e-12);
+  EXPECT_EQ(r.plain.verdict, Verdict::kFeasible);
+  EXPECT_EQ(r.verdict, Verdict::kFeasible) << r.summary;
+}
+
 TEST(InterpolationTest, RejectsBadInput) {
   const LpvProblem problem = LoadProblemFile(kModel);
   const GainTable table = GainTable::Load(kTable);
@@ -138,8 +158,17 @@ TEST(InterpolationTest, RejectsBadInput) {
   // A table over another parameter; a plant without Bu.
   const GainTable pitch = GainTable::Load(testing_support::ProblemPath("gridded_pitch_axis_table.json"));
   EXPECT_THROW(InterpolateTable(problem.model, pitch, *solver, InterpolationOptions()), InputError);
-  const LpvProblem spring = LoadProblemFile(testing_support::ProblemPath("spring.json"));
-  EXPECT_THROW(InterpolateTable(spring.model, table, *solver, InterpolationOptions()), InputError);
+  // (The plant without Bu must fail for that reason, not for the table.)
+  const LpvProblem no_bu = ParseProblem(R"({"format": "lpv-problem/1", "name": "no Bu",
+    "parameters": [{"name": "rho", "min": 0, "max": 1, "rate": 0.3, "grid": [0, 1]}],
+    "states": [{"name": "x1", "unit": "m"}, {"name": "x2", "unit": "m/s"}],
+    "A": {"affine": {"1": [[0, 1], [-1, 0]], "rho": [[0, 0], [-1, 0]]}}})", "no Bu");
+  try {
+    InterpolateTable(no_bu.model, table, *solver, InterpolationOptions());
+    ADD_FAILURE() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Bu"), std::string::npos) << e.what();
+  }
 }
 
 TEST(InterpolationTest, CommandLine) {

@@ -53,6 +53,25 @@ TEST(NodalWeightsTest, ReproduceMultilinearFunctionsAndTheirGradients) {
   EXPECT_DOUBLE_EQ(CellSamples(grid, cells[1], 4).back()(0), 3.0);
 }
 
+TEST(NodalWeightsTest, SamplesReachOutToTheBox) {
+  const RectilinearGrid grid({{"a", "", {0.0, 1.0, 2.0}}, {"b", "", {5.0}}});
+  Eigen::VectorXd lo(2), hi(2);
+  lo << -1.0, 4.0;
+  hi << 2.5, 6.0;
+  // First cell: [-1, 0) with 2 intervals, then [0, 1]; b spans [4, 6].
+  const std::vector<Eigen::VectorXd> first = CellSamples(grid, {0, 0}, 2, lo, hi);
+  EXPECT_EQ(first.size(), (2u + 3u) * 3u);
+  EXPECT_DOUBLE_EQ(first.front()(0), -1.0);
+  EXPECT_DOUBLE_EQ(first.front()(1), 4.0);
+  EXPECT_DOUBLE_EQ(first.back()(1), 6.0);
+  // Last cell: [1, 2] then (2, 2.5].
+  const std::vector<Eigen::VectorXd> last = CellSamples(grid, {1, 0}, 2, lo, hi);
+  EXPECT_EQ(last.size(), (3u + 2u) * 3u);
+  EXPECT_DOUBLE_EQ(last.back()(0), 2.5);
+  EXPECT_THROW(CellSamples(grid, {2, 0}, 2), std::invalid_argument);
+  EXPECT_THROW(CellSamples(grid, {0, 0}, 2, lo, Eigen::VectorXd::Zero(1)), std::invalid_argument);
+}
+
 TEST(NodalWeightsTest, OnePointAxisAndBadIndices) {
   const RectilinearGrid grid({{"a", "", {0.0, 2.0}}, {"b", "", {5.0}}});
   EXPECT_EQ(GridCells(grid).size(), 1u);
@@ -116,9 +135,9 @@ TEST(InterpolationLmiTest, FrozenNodalYMakesEveryConvexCombinationStable) {
       const Eigen::MatrixXd P = Y.inverse();
       EXPECT_LT(LargestEigenvalue(-K.transpose() * P - P * K), 0.0) << r;
     }
-    const Eigen::MatrixXd average = -0.5 * (p.K[0] + p.K[1]);
-    EXPECT_NEAR(Eigen::EigenSolver<Eigen::MatrixXd>(average).eigenvalues().real().maxCoeff(), 0.5, 1e-12);
   }
+  const Eigen::MatrixXd average = -0.5 * (p.K[0] + p.K[1]);
+  EXPECT_NEAR(Eigen::EigenSolver<Eigen::MatrixXd>(average).eigenvalues().real().maxCoeff(), 0.5, 1e-12);
 }
 
 TEST(InterpolationLmiTest, UnstableNodeLoopIsProvenInfeasible) {
@@ -131,6 +150,30 @@ TEST(InterpolationLmiTest, UnstableNodeLoopIsProvenInfeasible) {
     const VerdictReport v = Verify(lmi.problem, solver->Solve(lmi.problem, {}));
     EXPECT_EQ(v.verdict, Verdict::kInfeasible) << solver->name() << ": " << v.summary;
   }
+}
+
+TEST(InterpolationLmiTest, PlantOutsideTheGridIsPartOfTheLmi) {
+  // A = a I over a in [0, 2], table nodes only at 0 and 1 with K = I: the
+  // frozen loops (a - 1) I are stable on the grid but not for a > 1, where
+  // the runtime clamps K. Over the grid the LMI is feasible; over the box it
+  // is proven infeasible.
+  const MatrixFunctionPtr A =
+      MakeFunction(ParameterMatrix::Polynomial(1, {{{1}, Eigen::MatrixXd::Identity(2, 2)}}), 1);
+  const MatrixFunctionPtr Bu = MakeFunction(ParameterMatrix::Constant(Eigen::MatrixXd::Identity(2, 2)), 1);
+  const RectilinearGrid grid({{"a", "", {0.0, 1.0}}});
+  const std::vector<Eigen::MatrixXd> K(2, 1.01 * Eigen::MatrixXd::Identity(2, 2));
+  const std::vector<Eigen::VectorXd> zero{Eigen::VectorXd::Zero(1)};
+  LyapunovLmiOptions o;
+  o.form = LyapunovLmiOptions::Form::kFeasibility;
+  const auto solver = MakeIpoptSolver();
+  const InterpolationLmi inside = BuildInterpolationLmi(*A, *Bu, grid, K, {true}, zero, 4, o);
+  EXPECT_EQ(Verify(inside.problem, solver->Solve(inside.problem, {})).verdict, Verdict::kFeasible);
+  const InterpolationLmi box = BuildInterpolationLmi(*A, *Bu, grid, K, {true}, zero, 4, o, Eigen::VectorXd::Zero(1),
+                                                     Eigen::VectorXd::Constant(1, 2.0));
+  EXPECT_EQ(Verify(box.problem, solver->Solve(box.problem, {})).verdict, Verdict::kInfeasible);
+  EXPECT_THROW(BuildInterpolationLmi(*A, *Bu, grid, K, {true}, zero, 4, o, Eigen::VectorXd::Constant(1, 0.5),
+                                     Eigen::VectorXd::Constant(1, 2.0)),
+               InputError);
 }
 
 TEST(InterpolationLmiTest, ConstantAxisSharesYAndRejectsBadInput) {

@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
+#include <complex>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -122,6 +123,50 @@ TEST(SynthesisTest, CommandWritesATableThatCertifies) {
   EXPECT_EQ(testing_support::RunLpv("synthesize " + model + " --effort 0").status, 2);
 }
 
+TEST(SynthesisTest, PoleRegionHoldsAtTheNodesByEigenvalues) {
+  for (const auto& solver : Backends()) {
+    SynthesisOptions o;
+    o.lyapunov = LyapunovClass::Parse("affine");
+    o.region.min_damping = 0.7;
+    o.region.max_frequency = 5.0;
+    const SynthesisReport r = SynthesizeModel(Unstable(0.5).model, *solver, o);
+    ASSERT_TRUE(r.table) << solver->name() << ": " << r.summary;
+    ASSERT_TRUE(r.region.checked);
+    EXPECT_TRUE(r.region.passed) << r.summary;
+    // Independently: each node's closed-loop eigenvalues (2 x 2, written
+    // out) in the sector and the disk.
+    for (std::size_t k = 0; k < r.nodes.size(); ++k) {
+      const double rho = r.nodes[k](0);
+      Eigen::Matrix2d Acl;
+      Acl << 0, 1, 1 + rho, 0;
+      Acl.row(1) -= r.K[k].row(0);
+      for (const std::complex<double>& z : Eigen::EigenSolver<Eigen::Matrix2d>(Acl).eigenvalues()) {
+        EXPECT_LE(std::abs(z), 5.0 * (1 + 1e-9)) << rho;
+        EXPECT_GE(-z.real() / std::abs(z), 0.7 - 1e-9) << rho;
+      }
+    }
+  }
+}
+
+TEST(SynthesisTest, ImpossiblePoleRegionIsProvenInfeasible) {
+  // Decay 2 /s puts every pole left of -2; |lambda| <= 1 excludes them all.
+  for (const auto& solver : Backends()) {
+    SynthesisOptions o;
+    o.decay_rate = 2.0;
+    o.region.max_frequency = 1.0;
+    const SynthesisReport r = SynthesizeModel(Unstable(0.5).model, *solver, o);
+    EXPECT_EQ(r.verdict, Verdict::kInfeasible) << solver->name() << ": " << r.summary;
+    EXPECT_FALSE(r.table);
+  }
+  const auto solver = MakeIpoptSolver();
+  SynthesisOptions bad;
+  bad.region.min_damping = 1.0;
+  EXPECT_THROW(SynthesizeModel(Unstable(0.5).model, *solver, bad), InputError);
+  bad = {};
+  bad.region.max_frequency = 0.0;
+  EXPECT_THROW(SynthesizeModel(Unstable(0.5).model, *solver, bad), InputError);
+}
+
 TEST(SynthesisTest, TrackingFeedforwardGivesUnitDcGainAtEveryNode) {
   SynthesisOptions o;
   o.lyapunov = LyapunovClass::Parse("affine");
@@ -181,6 +226,14 @@ TEST(SynthesisTest, LessonEndToEnd) {
   EXPECT_EQ(testing_support::RunLpv("simulate lesson --table " + table + " --nodes 0,1").status, 2);
   std::remove(table.c_str());
   EXPECT_EQ(testing_support::RunLpv("synthesize lesson --nodes 0,2").status, 2);
+  // Coordinated node designs (lesson §4): damping >= 0.8, |lambda| <= 3.
+  const auto region = testing_support::RunLpv("synthesize lesson --lyapunov affine --damping 0.8 --max-frequency 3 --json");
+  ASSERT_EQ(region.status, 0) << region.err;
+  const nlohmann::json g = nlohmann::json::parse(region.out);
+  EXPECT_EQ(g["verdict"], "feasible");
+  EXPECT_TRUE(g["region"]["passed"].get<bool>());
+  EXPECT_GE(g["region"]["node_worst_damping"].get<double>(), 0.8 - 1e-9);
+  EXPECT_EQ(testing_support::RunLpv("synthesize lesson --damping 1").status, 2);
   EXPECT_EQ(testing_support::RunLpv("synthesize " + testing_support::ProblemPath("gridded_pitch_axis.json") + " --rate 1").status, 2);
 }
 
