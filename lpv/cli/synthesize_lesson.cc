@@ -16,7 +16,9 @@
 // --json prints "synthesized" and "lesson", each {"verdict",
 // "certified_decay_rate", "guarantee", "nodes", "K", "Kr",
 // "rms_error", "peak_error", "peak_control", "saturation_time",
-// "status"}, plus "dense_check", "lmi_margin", "solves", "summary".
+// "status", "certificate"}, plus "verdict", "dense_check", "lmi_margin",
+// "region" (with --damping or --max-frequency), "rate", "decay", "solves",
+// "summary".
 #include <cmath>
 #include <iostream>
 #include <limits>

@@ -265,7 +265,8 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
   std::ostringstream out;
   out << VerdictName(report.verdict) << ": K at " << report.nodes.size() << " nodes (" << options.lyapunov.ToString()
       << " Y, W; " << (report.effort_bound_met ? "LMI margin " + FormatNumber(report.margin) + " with ||K|| <= " + FormatNumber(options.effort_bound)
-                                                : std::string("the effort bound could not be met: feasibility-form design"))
+                                                : std::string("no verified margin-form design (effort bound or pole region too tight?): "
+                                                              "feasibility-form design without effort bound"))
       << ", largest ||K|| " << FormatNumber(largest_gain) << "); dense check of A - Bu W Y^-1 with P = Y^-1 at "
       << report.dense.points << " points: " << (report.dense.passed ? "passed" : "FAILED") << " (worst abscissa "
       << FormatNumber(report.dense.worst_abscissa) << " 1/s, worst margin " << FormatNumber(report.dense.worst_margin)

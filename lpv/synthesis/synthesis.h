@@ -36,9 +36,12 @@ struct SynthesisOptions {
   double decay_rate = 0.0;       ///< alpha [1/s] imposed on the design
   double condition_bound = 1e4;  ///< I <= Y <= kappa I at the samples
   /// mu: ||K(rho_s)|| <= mu at the nodes (|K x| <= mu on {x' Y^-1 x <= 1});
-  /// the design maximises the stability margin within it. When no
-  /// controller meets it, the feasibility form's controller (no bound) is
-  /// used and the report says so.
+  /// the design maximises the margin t within it (the smallest margin of
+  /// the stability LMI and, with a pole region, of the region LMIs). When
+  /// the margin form gives no verified design (the effort bound or the
+  /// region too tight, or the solver's point not verified), the
+  /// feasibility form's controller (no effort bound) is used and the report
+  /// says so.
   double effort_bound = 100.0;
   /// Damping and natural-frequency bounds on every frozen loop at the nodes
   /// (state_feedback_lmi.h; default none).
@@ -77,7 +80,9 @@ struct SynthesisDenseCheck {
 
 /// The pole region (options.region) checked on the frozen loops by their
 /// eigenvalues, independently of the LMI: at the nodes (what the LMI
-/// imposes; `passed` is about these, with a 1e-9 allowance for rounding),
+/// imposes; `passed` is about these, with a 1e-9 allowance for rounding;
+/// it does not enter the verdict, which is the tabulated loop's stability
+/// certificate),
 /// and over the dense points for the tabulated loop as the runtime
 /// interpolates it (reported, not required: between the nodes the poles
 /// move).
@@ -93,7 +98,9 @@ struct SynthesisReport {
   /// whole set); infeasible when the synthesis LMI is proven infeasible.
   Verdict verdict = Verdict::kUnknown;
   VerdictReport lmi_verdict;  ///< the synthesis LMI's (margin or feasibility form)
-  double margin = 0.0;        ///< t* of the margin form (0 when the feasibility form's design is used)
+  /// t* of the margin form: the smallest margin over the stability LMI and
+  /// the pole-region LMIs (0 when the feasibility form's design is used).
+  double margin = 0.0;
   bool effort_bound_met = false;
   LyapunovBasis basis;
   std::vector<Eigen::MatrixXd> Y, W;

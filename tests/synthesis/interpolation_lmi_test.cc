@@ -153,9 +153,9 @@ TEST(InterpolationLmiTest, UnstableNodeLoopIsProvenInfeasible) {
 }
 
 TEST(InterpolationLmiTest, PlantOutsideTheGridIsPartOfTheLmi) {
-  // A = a I over a in [0, 2], table nodes only at 0 and 1 with K = I: the
-  // frozen loops (a - 1) I are stable on the grid but not for a > 1, where
-  // the runtime clamps K. Over the grid the LMI is feasible; over the box it
+  // A = a I over a in [0, 2], table nodes only at 0 and 1 with K = 1.01 I:
+  // the frozen loops (a - 1.01) I are stable on the grid but not for
+  // a > 1.01, where the runtime clamps K. Over the grid the LMI is feasible; over the box it
   // is proven infeasible.
   const MatrixFunctionPtr A =
       MakeFunction(ParameterMatrix::Polynomial(1, {{{1}, Eigen::MatrixXd::Identity(2, 2)}}), 1);
