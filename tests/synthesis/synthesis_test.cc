@@ -140,7 +140,10 @@ TEST(SynthesisTest, PoleRegionHoldsAtTheNodesByEigenvalues) {
       Eigen::Matrix2d Acl;
       Acl << 0, 1, 1 + rho, 0;
       Acl.row(1) -= r.K[k].row(0);
-      for (const std::complex<double>& z : Eigen::EigenSolver<Eigen::Matrix2d>(Acl).eigenvalues()) {
+      // (A named vector: eigenvalues() refers into the solver, which a
+      // temporary would take with it before the loop runs.)
+      const Eigen::Vector2cd eigenvalues = Eigen::EigenSolver<Eigen::Matrix2d>(Acl).eigenvalues();
+      for (const std::complex<double>& z : eigenvalues) {
         EXPECT_LE(std::abs(z), 5.0 * (1 + 1e-9)) << rho;
         EXPECT_GE(-z.real() / std::abs(z), 0.7 - 1e-9) << rho;
       }
