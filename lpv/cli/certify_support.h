@@ -5,6 +5,7 @@
 #define LPV_CLI_CERTIFY_SUPPORT_H_
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <set>
 #include <string>
@@ -12,6 +13,7 @@
 #include "lpv/analysis/certify.h"
 #include "lpv/cli/option_parser.h"
 #include "lpv/lmi/lmi_solver.h"
+#include "lpv/synthesis/synthesis.h"
 
 namespace lpv::cli {
 
@@ -36,6 +38,14 @@ std::unique_ptr<LmiSolver> MakeNamedSolver(const std::string& name);
 
 /// `lpv certify lesson ...` (certify_lesson.cc), given the parsed options.
 int RunCertifyLesson(const ParsedOptions& parsed, const Args& args);
+
+/// The synthesis options `lpv synthesize FILE` and `lpv synthesize lesson`
+/// share (--lyapunov, --decay with the given default, --effort, --damping,
+/// --max-frequency; synthesize_command.cc). UsageError or InputError for
+/// bad values.
+SynthesisOptions ParseSynthesisOptions(const ParsedOptions& parsed, double default_decay);
+/// The "region" object of their JSON output.
+nlohmann::ordered_json RegionJson(const RegionCheck& region);
 
 /// `lpv synthesize lesson ...` (synthesize_lesson.cc), given the parsed options.
 int RunSynthesizeLesson(const ParsedOptions& parsed);

@@ -38,6 +38,25 @@ constexpr const char* kUsage =
 
 }  // namespace
 
+SynthesisOptions ParseSynthesisOptions(const ParsedOptions& parsed, double default_decay) {
+  SynthesisOptions options;
+  if (auto c = parsed.Text("--lyapunov")) options.lyapunov = LyapunovClass::Parse(*c, "synthesize --lyapunov");
+  options.decay_rate = parsed.Number("--decay", 0.0, 1e6).value_or(default_decay);
+  options.effort_bound = parsed.Number("--effort", 0.0, 1e12, true).value_or(options.effort_bound);
+  options.region.min_damping = parsed.Number("--damping", 0.0, 0.999999).value_or(0.0);
+  options.region.max_frequency =
+      parsed.Number("--max-frequency", 0.0, 1e12, true).value_or(std::numeric_limits<double>::infinity());
+  return options;
+}
+
+nlohmann::ordered_json RegionJson(const RegionCheck& region) {
+  return {{"passed", region.passed},
+          {"node_worst_damping", region.node_worst_damping},
+          {"node_largest_frequency", region.node_largest_frequency},
+          {"table_worst_damping", region.table_worst_damping},
+          {"table_largest_frequency", region.table_largest_frequency}};
+}
+
 int RunSynthesize(const Args& args) {
   const ParsedOptions parsed(args, {"--json"},
                              {"--lyapunov", "--decay", "--effort", "--table-out", "--solver", "--nodes", "--rate", "--damping",
@@ -48,13 +67,7 @@ int RunSynthesize(const Args& args) {
   if (parsed.Has("--nodes") || parsed.Has("--rate")) {
     throw UsageError{"--nodes and --rate apply to 'lesson' only\n" + std::string(kUsage)};
   }
-  SynthesisOptions options;
-  if (auto c = parsed.Text("--lyapunov")) options.lyapunov = LyapunovClass::Parse(*c, "synthesize --lyapunov");
-  options.decay_rate = parsed.Number("--decay", 0.0, 1e6).value_or(0.0);
-  options.effort_bound = parsed.Number("--effort", 0.0, 1e12, true).value_or(options.effort_bound);
-  options.region.min_damping = parsed.Number("--damping", 0.0, 0.999999).value_or(0.0);
-  options.region.max_frequency =
-      parsed.Number("--max-frequency", 0.0, 1e12, true).value_or(std::numeric_limits<double>::infinity());
+  SynthesisOptions options = ParseSynthesisOptions(parsed, 0.0);
   std::unique_ptr<LmiSolver> solver = MakeNamedSolver(parsed.Text("--solver").value_or("ipopt"));
   const std::string file = parsed.positional()[0];
   const LpvProblem problem = LoadProblemFile(file);
@@ -75,12 +88,7 @@ int RunSynthesize(const Args& args) {
     j["dense_check"] = {{"passed", r.dense.passed}, {"points", r.dense.points}, {"worst_abscissa", r.dense.worst_abscissa},
                         {"worst_margin", r.dense.worst_margin}};
     j["closed_loop"] = r.closed_loop.summary;
-    if (r.region.checked) {
-      j["region"] = {{"passed", r.region.passed}, {"node_worst_damping", r.region.node_worst_damping},
-                     {"node_largest_frequency", r.region.node_largest_frequency},
-                     {"table_worst_damping", r.region.table_worst_damping},
-                     {"table_largest_frequency", r.region.table_largest_frequency}};
-    }
+    if (r.region.checked) j["region"] = RegionJson(r.region);
     j["solves"] = r.solves;
     j["summary"] = r.summary;
     j["file"] = file;

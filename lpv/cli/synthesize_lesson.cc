@@ -107,13 +107,7 @@ int RunSynthesizeLesson(const ParsedOptions& parsed) {
     lesson::ValidateLessonNodes(nodes, "synthesize lesson: --nodes '" + *text + "'");
   }
   const double rate = parsed.Number("--rate", 0.0, 1e6).value_or(lesson::kScheduleRateLimit);
-  SynthesisOptions options;
-  if (auto c = parsed.Text("--lyapunov")) options.lyapunov = LyapunovClass::Parse(*c, "synthesize --lyapunov");
-  options.decay_rate = parsed.Number("--decay", 0.0, 1e6).value_or(1.0);
-  options.effort_bound = parsed.Number("--effort", 0.0, 1e12, true).value_or(options.effort_bound);
-  options.region.min_damping = parsed.Number("--damping", 0.0, 0.999999).value_or(0.0);
-  options.region.max_frequency =
-      parsed.Number("--max-frequency", 0.0, 1e12, true).value_or(std::numeric_limits<double>::infinity());
+  SynthesisOptions options = ParseSynthesisOptions(parsed, 1.0);
   const GainTable design = lesson::MakeLessonGainTable(nodes);
   options.tracked_output = Eigen::MatrixXd(1, 2);
   options.tracked_output << 1.0, 0.0;  // the position
@@ -144,12 +138,7 @@ int RunSynthesizeLesson(const ParsedOptions& parsed) {
     j["dense_check"] = {{"passed", r.dense.passed}, {"points", r.dense.points}, {"worst_abscissa", r.dense.worst_abscissa},
                         {"worst_margin", r.dense.worst_margin}};
     j["lmi_margin"] = r.margin;
-    if (r.region.checked) {
-      j["region"] = {{"passed", r.region.passed}, {"node_worst_damping", r.region.node_worst_damping},
-                     {"node_largest_frequency", r.region.node_largest_frequency},
-                     {"table_worst_damping", r.region.table_worst_damping},
-                     {"table_largest_frequency", r.region.table_largest_frequency}};
-    }
+    if (r.region.checked) j["region"] = RegionJson(r.region);
     j["rate"] = rate;
     j["decay"] = options.decay_rate;
     j["solves"] = r.solves;
