@@ -51,13 +51,18 @@ RoundOutcome SolveRound(const MatrixFunction& A, const LyapunovBasis& basis,
     const double t_star = solution.x(t);
     report->lmi_margin = t_star;
     if (t_star > 0.0) {
-      // Verified at the samples with half the margin (strictly inside).
+      // Verified at the samples with half the margin (strictly inside),
+      // pulled inside P's bounds first: CSDP returns P <= I violated by
+      // ~1e-8, and without the pull its margin form always failed and fell
+      // back to the feasibility form, whose margin no other backend reports.
       LmiSolution halved = solution;
+      PullInsideUnitBounds(margin.problem, {margin.P.front()}, {margin.P.begin() + 1, margin.P.end()},
+                           options.condition_bound, &halved.x);
       halved.x(t) = 0.5 * t_star;
       report->lmi_verdict = Verify(margin.problem, halved, options.verdict);
       if (report->lmi_verdict.verdict == Verdict::kFeasible) {
         outcome.have_candidate = true;
-        outcome.P = margin.Matrices(solution.x);
+        outcome.P = margin.Matrices(halved.x);
       }
     }
   }

@@ -13,6 +13,24 @@ constexpr const char* kSource = "Lyapunov LMI";
 
 }  // namespace
 
+void PullInsideUnitBounds(const LmiProblem& problem, const std::vector<VariableId>& constant,
+                          const std::vector<VariableId>& scaled, double kappa, Eigen::VectorXd* x,
+                          const std::vector<double>& weights) {
+  if (!(kappa > 1.0)) throw std::invalid_argument("PullInsideUnitBounds: kappa must be > 1");
+  if (!weights.empty() && weights.size() != constant.size()) {
+    throw std::invalid_argument("PullInsideUnitBounds: one weight per constant variable");
+  }
+  constexpr double kShift = 1e-6;
+  const double middle = 0.5 * (1.0 + 1.0 / kappa);
+  for (std::size_t k = 0; k < constant.size(); ++k) {
+    Eigen::MatrixXd X = (1.0 - kShift) * problem.VariableValue(constant[k], *x);
+    if (X.rows() != X.cols()) throw std::invalid_argument("PullInsideUnitBounds: a constant variable is not square");
+    X.diagonal().array() += kShift * middle * (weights.empty() ? 1.0 : weights[k]);
+    problem.SetVariableValue(constant[k], X, x);
+  }
+  for (VariableId v : scaled) problem.SetVariableValue(v, (1.0 - kShift) * problem.VariableValue(v, *x), x);
+}
+
 std::string RateLabel(const Eigen::VectorXd& v) {
   std::string s = "rate=(";
   for (Eigen::Index j = 0; j < v.size(); ++j) {

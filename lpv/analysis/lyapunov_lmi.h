@@ -84,6 +84,26 @@ LyapunovLmi BuildLyapunovLmi(const MatrixFunction& A, const LyapunovBasis& basis
                              const std::vector<Eigen::VectorXd>& rate_vertices,
                              const LyapunovLmiOptions& options = {});
 
+/// Pulls a margin-form solution x strictly inside bounds
+/// I / kappa <= P(rho) <= I before it is verified: the k-th variable in
+/// `constant` (symmetric, square) becomes (1 - s) X + s m w_k I and every one
+/// in `scaled` becomes (1 - s) X, with m = (1 + 1/kappa) / 2, s = 1e-6 and
+/// w_k = weights[k] (1 when `weights` is empty). The weights are the
+/// coefficients of the identity in the parametrisation, so that
+/// P(rho) -> (1 - s) P(rho) + s m I everywhere: {1} for the constant term of
+/// a Lyapunov basis (`constant` = {P_0}, the other terms `scaled`), all 1 for
+/// nodal matrices combined convexly, the multinomial coefficients for a
+/// homogeneous P(alpha) on the simplex. An interior-point solver returns an
+/// active bound violated by its tolerance (~1e-8 for CSDP); the pull
+/// removes that at the cost of moving the other LMIs by ~1e-6 of their
+/// coefficients. The caller verifies the pulled point itself, so the pull
+/// can make verification fail but never pass wrongly.
+/// std::invalid_argument for a non-square constant variable, kappa <= 1 or
+/// a weight count other than 0 or constant.size().
+void PullInsideUnitBounds(const LmiProblem& problem, const std::vector<VariableId>& constant,
+                          const std::vector<VariableId>& scaled, double kappa, Eigen::VectorXd* x,
+                          const std::vector<double>& weights = {});
+
 /// "rate=(-0.9, 2)": a rate vertex for LMI names.
 std::string RateLabel(const Eigen::VectorXd& v);
 

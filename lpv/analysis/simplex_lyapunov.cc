@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "lpv/analysis/frozen_analysis.h"
+#include "lpv/analysis/lyapunov_lmi.h"
 #include "lpv/analysis/simplex_polynomial.h"
 #include "lpv/analysis/symmetric_eigen.h"
 #include "lpv/core/error.h"
@@ -249,6 +250,12 @@ CertifyReport CertifyPolytope(const LpvModel& model, LmiSolver& solver, const Ce
       const double t_star = solution.x(problem.variable(t).offset);
       report.lmi_margin = t_star;
       if (!(t_star > 0.0)) continue;
+      // Pulled inside its coefficient bounds (CSDP returns the active
+      // P coefficient <= I violated by ~1e-8): the identity is
+      // sum_k Multinomial(e_k) alpha^{e_k} I on the simplex.
+      std::vector<double> identity;
+      for (const Exponent& e : exponents) identity.push_back(Multinomial(e));
+      PullInsideUnitBounds(problem, vars, {}, options.condition_bound, &solution.x, identity);
       solution.x(problem.variable(t).offset) = 0.5 * t_star;
     }
     report.lmi_verdict = Verify(problem, solution, options.verdict);

@@ -65,11 +65,8 @@ std::vector<Eigen::MatrixXd> NodeMatrices(const InterpolationLmi& lmi, std::size
 }
 
 // At the given rate vertices: the margin form, verified at half its margin
-// after pulling Y a relative 1e-6 towards the middle of [I/kappa, I] (an
-// interior-point solver returns the active bound Y <= I violated by its
-// tolerance, ~1e-8 for CSDP; the shift changes N by ~1e-6 ||A - Bu K||,
-// far below half the margin, and the verification is of the shifted point
-// itself, so it can only fail, never pass wrongly); when that is not
+// after pulling the nodal Y inside [I/kappa, I] (PullInsideUnitBounds: CSDP
+// returns the active bound Y <= I violated by ~1e-8); when that is not
 // verified, the homogeneous feasibility form at the same rates.
 LmiOutcome SolveAtRates(const MatrixFunction& A, const MatrixFunction& Bu, const GainTable& table,
                         const std::vector<Eigen::MatrixXd>& K, const std::vector<bool>& varies,
@@ -86,14 +83,7 @@ LmiOutcome SolveAtRates(const MatrixFunction& A, const MatrixFunction& Bu, const
   const bool solved = solution.x.size() == lmi.problem.num_scalars();
   const double t_star = solved ? solution.x(lmi.problem.variable(lmi.t).offset) : std::numeric_limits<double>::quiet_NaN();
   if (solved && t_star > 0.0) {
-    constexpr double kShift = 1e-6;
-    const double middle = 0.5 * (1.0 + 1.0 / options.condition_bound);
-    for (VariableId v : lmi.Y) {
-      const Eigen::MatrixXd Y = lmi.problem.VariableValue(v, solution.x);
-      const Eigen::MatrixXd shifted =
-          (1.0 - kShift) * Y + kShift * middle * Eigen::MatrixXd::Identity(Y.rows(), Y.cols());
-      lmi.problem.SetVariableValue(v, shifted, &solution.x);
-    }
+    PullInsideUnitBounds(lmi.problem, lmi.Y, {}, options.condition_bound, &solution.x);
     solution.x(lmi.problem.variable(lmi.t).offset) = 0.5 * t_star;
     out.verdict = Verify(lmi.problem, solution, options.verdict);
     if (out.verdict.verdict == Verdict::kFeasible) {

@@ -116,6 +116,34 @@ TEST(CertifyTest, MultiAffineConstantPUsesVertexConvexity) {
   EXPECT_NEAR(r.margin, r.lmi_margin, 1e-6);
 }
 
+// The margin form's solution, pulled inside P's bounds before it is
+// verified, is verified on both backends, so one solve suffices and the
+// reported margins are the same problem's on both. Before the pull, CSDP's
+// P <= I violated by ~1e-8 failed verification: it fell back to the
+// feasibility form (2 solves) and reported the margin of a P >= I solution
+// (7.27 instead of 0.163 on the polytope). The margins agree to 1e-5
+// relative: the pull moves them by ~1e-6 and the backends' own optima
+// differ by ~1e-8 here.
+TEST(CertifyTest, MarginFormIsVerifiedAndAgreesAcrossBackends) {
+  const struct {
+    const char* file;
+    const char* lyapunov;
+  } cases[] = {{"/problems/polytope_two_vertex.json", "poly:2"}, {"/problems/affine_two_parameter.json", "affine"}};
+  for (const auto& c : cases) {
+    const LpvProblem problem = LoadProblemFile(std::string(LPV_SOURCE_DIR) + c.file);
+    std::vector<double> margins;
+    for (const auto& solver : Backends()) {
+      const CertifyReport r = CertifyModel(problem.model, *solver, Options(c.lyapunov));
+      ASSERT_EQ(r.verdict, Verdict::kFeasible) << c.file << " " << solver->name() << ": " << r.summary;
+      EXPECT_EQ(r.solves, 1) << c.file << " " << solver->name() << ": the margin form was not verified";
+      EXPECT_GT(r.margin, 0.0);
+      EXPECT_LE(r.margin, r.lmi_margin * (1.0 + 1e-5)) << c.file << " " << solver->name();
+      margins.push_back(r.margin);
+    }
+    EXPECT_NEAR(margins[0], margins[1], 1e-5 * margins[0]) << c.file;
+  }
+}
+
 TEST(CertifyTest, RejectsBadOptionsAndUnsupportedClasses) {
   const LpvProblem problem = LoadProblemFile(std::string(LPV_SOURCE_DIR) + "/problems/polytope_two_vertex.json");
   auto solver = MakeIpoptSolver();

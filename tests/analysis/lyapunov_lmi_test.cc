@@ -111,6 +111,34 @@ TEST(LyapunovLmiTest, RateBoundedMarginAgreesBetweenBackends) {
   EXPECT_NEAR(a.x(t), b.x(t), 1e-6);
 }
 
+// P(rho) = P_0 + rho P_1 with the bounds active: P(0) = I exactly and
+// P(1) = I/kappa exactly. The pull makes both strict, by s m (1 - 1/kappa)
+// ~ 5e-7 relative here, and keeps P(rho) = (1 - s) P(rho) + s m I.
+TEST(LyapunovLmiTest, PullInsideUnitBoundsMakesActiveBoundsStrict) {
+  const double kappa = 100.0;
+  LmiProblem problem;
+  const VariableId p0 = problem.AddSymmetric("P0", 2), p1 = problem.AddSymmetric("P1", 2);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.num_scalars());
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(2, 2);
+  problem.SetVariableValue(p0, I, &x);
+  problem.SetVariableValue(p1, (1.0 / kappa - 1.0) * I, &x);
+  PullInsideUnitBounds(problem, {p0}, {p1}, kappa, &x);
+  const Eigen::MatrixXd at0 = problem.VariableValue(p0, x);
+  const Eigen::MatrixXd at1 = at0 + problem.VariableValue(p1, x);
+  const double s = 1e-6, m = 0.5 * (1.0 + 1.0 / kappa);
+  EXPECT_NEAR(at0(0, 0), 1.0 - s * (1.0 - m), 1e-15);
+  EXPECT_NEAR(at1(1, 1), 1.0 / kappa + s * (m - 1.0 / kappa), 1e-15);
+  EXPECT_LT(at0.diagonal().maxCoeff(), 1.0);
+  EXPECT_GT(at1.diagonal().minCoeff(), 1.0 / kappa);
+  EXPECT_EQ(at0(0, 1), 0.0);
+  // Weights scale the identity's share per variable (simplex coefficients).
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(problem.num_scalars());
+  PullInsideUnitBounds(problem, {p0, p1}, {}, kappa, &y, {1.0, 2.0});
+  EXPECT_NEAR(problem.VariableValue(p1, y)(0, 0), 2.0 * s * m, 1e-18);
+  EXPECT_THROW(PullInsideUnitBounds(problem, {p0}, {}, 1.0, &y), std::invalid_argument);
+  EXPECT_THROW(PullInsideUnitBounds(problem, {p0}, {}, kappa, &y, {1.0, 2.0}), std::invalid_argument);
+}
+
 TEST(LyapunovLmiTest, RejectsBadInput) {
   const ParameterSet set = OneParameter(RateBound::Symmetric(0.3));
   const LyapunovBasis basis = MakeLyapunovBasis(LyapunovClass::Parse("affine"), set);
