@@ -1,6 +1,10 @@
 #!/usr/bin/env python3
 """LMI solver comparison: the Ipopt backend against CSDP 6.2 and SDPA 7.3.
 
+Kinds: `common` (a common quadratic Lyapunov function over N vertices),
+`rate` (a rate-bounded affine P(rho) on N grid points) and `synthesis` (the
+rate-bounded state-feedback synthesis LMI of `lpv synthesize` on N samples).
+
 For every case (problem kind x n states x N grid points or vertices) the
 lmi_compare_tool builds the problem, solves it in-process with the Ipopt
 backend and with the CSDP library backend (libsdp), and exports it to SDPA
@@ -10,7 +14,7 @@ prints one table: times, the ratio Ipopt / CSDP (binary and in-process),
 optimum agreement (relative difference of t* to the csdp binary), verdicts.
 
 usage: lmi_compare.py --tool PATH [--sizes 2,4,8,12,16] [--points 2,10,100,1000]
-                      [--kinds common,rate] [--timeout S] [--out FILE.md] [--smoke]
+                      [--kinds common,rate,synthesis] [--timeout S] [--out FILE.md] [--smoke]
 """
 import argparse
 import json
@@ -74,7 +78,7 @@ def main():
     ap.add_argument("--tool", required=True)
     ap.add_argument("--sizes", default="2,4,8,12,16")
     ap.add_argument("--points", default="2,10,100,1000")
-    ap.add_argument("--kinds", default="common,rate")
+    ap.add_argument("--kinds", default="common,rate,synthesis")
     ap.add_argument("--timeout", type=float, default=1800.0)
     ap.add_argument("--out", default="")
     ap.add_argument("--smoke", action="store_true", help="n=2, N=2 only (CI smoke run)")

@@ -1,12 +1,14 @@
 // One case of the LMI solver comparison (bench/lmi/lmi_compare.py): builds a
-// common-Lyapunov or rate-bounded parameter-dependent margin problem, solves
+// common-Lyapunov or rate-bounded parameter-dependent margin problem, or a
+// rate-bounded state-feedback synthesis problem (issue 6 item 5), solves
 // it in this process with the Ipopt backend and with the CSDP library
 // backend, verifies each answer independently, exports the problem to SDPA
 // sparse format for the csdp and sdpa binaries, and prints one JSON object.
 //
-// usage: lmi_compare_tool --kind common|rate --n N --points N --seed S
+// usage: lmi_compare_tool --kind common|rate|synthesis --n N --points N --seed S
 //                         --export FILE.dat-s [--skip-ipopt] [--skip-csdp]
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -15,10 +17,14 @@
 #include <random>
 #include <string>
 
+#include "lpv/analysis/lyapunov_basis.h"
+#include "lpv/analysis/matrix_function.h"
 #include "lpv/lmi/csdp_solver.h"
 #include "lpv/lmi/ipopt_solver.h"
 #include "lpv/lmi/sdpa_export.h"
 #include "lpv/lmi/verdict.h"
+#include "lpv/model/parameter.h"
+#include "lpv/synthesis/state_feedback_lmi.h"
 #include "tests/support/lmi_test_problems.h"
 
 namespace {
@@ -98,7 +104,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if ((kind != "common" && kind != "rate") || n < 1 || points < 1) {
+  if ((kind != "common" && kind != "rate" && kind != "synthesis") || n < 1 || points < 1) {
     std::cerr << "bad --kind/--n/--points\n";
     return 2;
   }
@@ -107,6 +113,7 @@ int main(int argc, char** argv) {
   // size 0.3 (common), or A(rho) = A0 + rho A1 with |A1| ~ 0.3 and rate 1.
   std::unique_ptr<lpv::testing::MarginProblem> common;
   std::unique_ptr<lpv::testing::RateBoundedProblem> rate;
+  std::unique_ptr<lpv::StateFeedbackLmi> synthesis;
   const LmiProblem* problem = nullptr;
   int t_offset = 0;
   const double kappa = 100.0;
@@ -115,6 +122,35 @@ int main(int argc, char** argv) {
         lpv::testing::RandomPolytope(n, points, 0.5, 0.3, seed), kappa, lpv::LmiRole::kSampled);
     problem = &common->problem;
     t_offset = problem->variable(common->t).offset;
+  } else if (kind == "synthesis") {
+    // The synthesis LMI of lpv synthesize (lpv/synthesis/state_feedback_lmi.h)
+    // for an open-loop unstable A(rho) = A0 + rho A1 (spectral abscissa of A0
+    // +0.5, |A1| ~ 0.3), rho in [-1, 1] at `points` equally spaced samples,
+    // |rho'| <= 1, Bu random n x max(1, n/4), Y and W affine in rho, effort
+    // bound 10 (||K|| <= 10 at the samples): max t s.t. I <= Y <= kappa I,
+    // [[100 I, W], [W', Y]] >= 0, N(rho, v) >= t I at both rate vertices.
+    const auto two = lpv::testing::RandomPolytope(n, 2, -0.5, 0.3, seed);
+    const int m = std::max(1, n / 4);
+    std::mt19937 rng(seed + 7u);
+    std::normal_distribution<double> g;
+    const MatrixXd B = MatrixXd::NullaryExpr(n, m, [&] { return g(rng); });
+    const Eigen::VectorXd offset = Eigen::VectorXd::Zero(1), scale = Eigen::VectorXd::Ones(1);
+    const auto A =
+        lpv::MakePolynomialFunction({{{0}, 0.5 * (two[0] + two[1])}, {{1}, 0.5 * (two[1] - two[0])}}, offset, scale);
+    const auto Bu = lpv::MakePolynomialFunction({{{0}, B}}, offset, scale);
+    const lpv::ParameterSet parameters(
+        {lpv::Parameter("rho", "", -1.0, 1.0, std::nullopt, lpv::RateBound::Symmetric(1.0))});
+    const lpv::LyapunovBasis basis = lpv::MakeLyapunovBasis(lpv::LyapunovClass::Parse("affine"), parameters);
+    std::vector<Eigen::VectorXd> samples;
+    for (int i = 0; i < points; ++i) {
+      samples.push_back(Eigen::VectorXd::Constant(1, points == 1 ? 0.0 : -1.0 + 2.0 * i / (points - 1)));
+    }
+    lpv::LyapunovLmiOptions lmi_options;
+    lmi_options.condition_bound = kappa;
+    synthesis = std::make_unique<lpv::StateFeedbackLmi>(lpv::BuildStateFeedbackLmi(
+        *A, *Bu, basis, samples, lpv::RateVertices(basis, parameters), lmi_options, 10.0));
+    problem = &synthesis->problem;
+    t_offset = problem->variable(synthesis->t).offset;
   } else {
     const auto two = lpv::testing::RandomPolytope(n, 2, 0.5, 0.3, seed);
     rate = lpv::testing::MakeRateBoundedProblem(0.5 * (two[0] + two[1]), 0.5 * (two[1] - two[0]),

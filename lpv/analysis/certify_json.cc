@@ -4,11 +4,13 @@
 
 namespace lpv {
 
+nlohmann::ordered_json NumberOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-Json NumberOrNull(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 Json PointJson(const FrozenPointReport& p) {
   Json j;

@@ -15,6 +15,8 @@ namespace lpv {
 nlohmann::ordered_json MatrixJson(const Eigen::MatrixXd& m);
 /// A vector as a list.
 nlohmann::ordered_json VectorJson(const Eigen::VectorXd& v);
+/// x, or null when it is not finite (JSON has no NaN or infinity).
+nlohmann::ordered_json NumberOrNull(double x);
 
 /// The report as one object with the keys
 ///   "verdict" (feasible | infeasible | unknown), "margin" (> 0 when

@@ -82,11 +82,7 @@ BrlLmi BuildBrl(const Plant& plant, const LyapunovBasis& basis, const std::vecto
       ThrowInputError(kSource, "model", "non-finite entry at " + label);
     }
     for (const Eigen::VectorXd& v : rates) {
-      Eigen::VectorXd rate = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(basis.size()));
-      for (std::size_t j = 0; j < basis.dims(); ++j) {
-        const double vj = v(static_cast<Eigen::Index>(j));
-        if (vj != 0.0 && basis.depends[j]) rate += vj * basis.Derivatives(rho, j);
-      }
+      const Eigen::VectorXd rate = basis.RateDerivatives(rho, v);
       LmiExpression top(n, n);
       for (std::size_t k = 0; k < basis.size(); ++k) {
         const auto kk = static_cast<Eigen::Index>(k);
@@ -112,15 +108,11 @@ BrlLmi BuildBrl(const Plant& plant, const LyapunovBasis& basis, const std::vecto
                      constant && samples.size() == 1 ? LmiRole::kRequired : role);
     }
   }
-  Eigen::VectorXd objective = Eigen::VectorXd::Zero(problem.num_scalars());
   if (min_gamma) {
-    objective(problem.variable(lmi.gamma).offset) = 1.0;
+    MinimiseScalar(problem, lmi.gamma);
   } else {
-    problem.AddLmi("t <= 1", LmiExpression::Constant(Eigen::MatrixXd::Ones(1, 1)) -
-                                 problem.Scaled(lmi.t, Eigen::MatrixXd::Ones(1, 1)));
-    objective(problem.variable(lmi.t).offset) = -1.0;
+    AddMarginObjective(problem, lmi.t, 1.0);
   }
-  problem.SetObjective(objective);
   return lmi;
 }
 

@@ -153,6 +153,16 @@ Eigen::VectorXd LyapunovBasis::Values(const Eigen::VectorXd& rho) const {
   return v;
 }
 
+Eigen::VectorXd LyapunovBasis::RateDerivatives(const Eigen::VectorXd& rho, const Eigen::VectorXd& v) const {
+  if (static_cast<std::size_t>(v.size()) != dims()) throw std::invalid_argument("Lyapunov basis: rate vector of the wrong size");
+  Eigen::VectorXd rate = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(size()));
+  for (std::size_t j = 0; j < dims(); ++j) {
+    const double vj = v(static_cast<Eigen::Index>(j));
+    if (vj != 0.0 && depends[j]) rate += vj * Derivatives(rho, j);
+  }
+  return rate;
+}
+
 Eigen::VectorXd LyapunovBasis::Derivatives(const Eigen::VectorXd& rho, std::size_t j) const {
   CheckRho(*this, rho);
   if (j >= dims()) throw std::invalid_argument("Lyapunov basis: derivative index out of range");

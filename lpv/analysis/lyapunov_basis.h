@@ -104,6 +104,11 @@ struct LyapunovBasis {
   Eigen::VectorXd Values(const Eigen::VectorXd& rho) const;
   /// d phi_k / d rho_j at rho (size() entries).
   Eigen::VectorXd Derivatives(const Eigen::VectorXd& rho, std::size_t j) const;
+  /// d phi_k / dt = sum_j v_j d phi_k / d rho_j at rho for the parameter
+  /// rates v (dims() entries; parameters P does not depend on contribute
+  /// nothing): the weights of dP/dt at a rate vertex (size() entries).
+  /// std::invalid_argument for a wrong size of rho or v.
+  Eigen::VectorXd RateDerivatives(const Eigen::VectorXd& rho, const Eigen::VectorXd& v) const;
   /// P(rho) = sum_k phi_k(rho) P_k as a MatrixFunction (polynomial, plus an
   /// expression function for user functions), from the size() symmetric
   /// n x n matrices P_k (std::invalid_argument for a wrong count or sizes).

@@ -40,6 +40,12 @@ std::string RateLabel(const Eigen::VectorXd& v) {
   return s + ")";
 }
 
+void MinimiseScalar(LmiProblem& problem, VariableId v) {
+  Eigen::VectorXd objective = Eigen::VectorXd::Zero(problem.num_scalars());
+  objective(problem.variable(v).offset) = 1.0;
+  problem.SetObjective(objective);
+}
+
 void AddMarginObjective(LmiProblem& problem, VariableId t, double cap) {
   problem.AddLmi("t <= cap", LmiExpression::Constant(cap * Eigen::MatrixXd::Ones(1, 1)) -
                                  problem.Scaled(t, Eigen::MatrixXd::Ones(1, 1)));
@@ -147,11 +153,7 @@ LyapunovLmi BuildLyapunovLmi(const MatrixFunction& A, const LyapunovBasis& basis
                         "each must have " + std::to_string(basis.dims()) + " finite entries");
       }
       // Weights of the rate term: sum_j v_j d phi_k / d rho_j.
-      Eigen::VectorXd rate = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(basis.size()));
-      for (std::size_t j = 0; j < basis.dims(); ++j) {
-        const double vj = v(static_cast<Eigen::Index>(j));
-        if (vj != 0.0 && basis.depends[j]) rate += vj * basis.Derivatives(rho, j);
-      }
+      const Eigen::VectorXd rate = basis.RateDerivatives(rho, v);
       LmiExpression dv(n, n);
       for (std::size_t k = 0; k < basis.size(); ++k) {
         const auto kk = static_cast<Eigen::Index>(k);

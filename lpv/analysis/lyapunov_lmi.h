@@ -111,6 +111,9 @@ std::string RateLabel(const Eigen::VectorXd& v);
 /// objective to maximise the scalar t (minimise -t).
 void AddMarginObjective(LmiProblem& problem, VariableId t, double cap);
 
+/// Sets the objective to minimise the scalar v (a bound such as gamma).
+void MinimiseScalar(LmiProblem& problem, VariableId v);
+
 /// "rho=0.5" / "(airspeed=40, altitude=3000)": names and values of a point
 /// for LMI names and reports (shortest round-trip numbers).
 std::string PointLabel(const std::vector<std::string>& names, const Eigen::VectorXd& rho);

@@ -40,6 +40,7 @@ LpvModel WithSimplexRate(const LpvModel& model, double nu) {
   if (model.has_c()) data.c = model.c();
   if (model.has_d()) data.d = model.d();
   if (model.has_bu()) data.bu = model.bu();
+  if (model.has_du()) data.du = model.du();
   data.simplex_rate = nu == 0.0 ? RateBound::Zero() : RateBound::Symmetric(nu);
   data.states = model.states();
   if (model.has_b()) data.disturbances = model.disturbances();

@@ -34,8 +34,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-Json FiniteOrNull(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
-
 std::string Num(double x, int precision = 4) {
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   std::ostringstream s;
@@ -140,15 +138,15 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
       n["natural_frequency"] = p.modes.front().natural_frequency;
       n["spectral_abscissa"] = p.spectral_abscissa;
       if (i < margins.nodes.size()) {
-        n["gain_margin"] = FiniteOrNull(margins.nodes[i].margins[0].gain_margin);
-        n["phase_margin_deg"] = FiniteOrNull(margins.nodes[i].margins[0].phase_margin_deg);
+        n["gain_margin"] = NumberOrNull(margins.nodes[i].margins[0].gain_margin);
+        n["phase_margin_deg"] = NumberOrNull(margins.nodes[i].margins[0].phase_margin_deg);
       }
       node_list.push_back(n);
     }
     j["node_modes"] = node_list;
-    j["loop_margins"] = {{"min_gain_margin", FiniteOrNull(margins.min_gain_margin)},
+    j["loop_margins"] = {{"min_gain_margin", NumberOrNull(margins.min_gain_margin)},
                          {"worst_gain_at", margins.worst_gain.label},
-                         {"min_phase_margin_deg", FiniteOrNull(margins.min_phase_margin_deg)},
+                         {"min_phase_margin_deg", NumberOrNull(margins.min_phase_margin_deg)},
                          {"worst_phase_at", margins.worst_phase.label},
                          {"points", margins.points}};
     j["certificate"] = CertifyReportJson(first, setup.options.decay_rate);

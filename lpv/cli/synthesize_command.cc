@@ -1,18 +1,29 @@
 // `lpv synthesize FILE [--lyapunov C] [--decay A] [--effort MU] [--damping Z]
-//  [--max-frequency W] [--table-out T.json] [--solver ipopt|csdp] [--json]`: LPV state feedback u = -K(rho) x for an
+//  [--max-frequency W] [--l2] [--table-out T.json] [--solver ipopt|csdp] [--json]`: LPV state feedback u = -K(rho) x for an
 // lpv-problem/1 file with Bu (lpv::SynthesizeModel): the synthesis LMI at
 // the nodes, K tabulated there, a dense check of the design with P = Y^-1,
 // and the certification of the loop the runtime will run (the table
 // interpolated). `lpv synthesize lesson` is the lesson end to end
 // (synthesize_lesson.cc). --table-out writes the gain table for the runtime (and for
-// `lpv certify FILE --table T.json`).
+// `lpv certify FILE --table T.json`). --l2 designs for the smallest bound
+// on the induced L2 gain w -> z (z = C x + D w + Du u; the file's B and C,
+// D and Du zero when absent) instead of the stability margin, and
+// certifies the tabulated loop's gain (lpv::SynthesisOptions::l2).
+//
+// A polytopic model gets vertex gains K(alpha) = sum alpha_i K_i with a
+// constant Y (lpv/synthesis/polytopic_synthesis.h; --polya D for a
+// polytopic Bu) and no table.
 //
 // --json prints "verdict" (of the tabulated loop's certification), "K"
-// ([{"rho": [...], "K": [[...]]}] per node), "margin" (the synthesis LMI's
+// ([{"rho": [...], "K": [[...]]}] per node; for a polytope [{"vertex": i,
+// "alpha": [...], "K": [[...]]}] per vertex), "margin" (the synthesis LMI's
 // t*), "lmi_check", "dense_check" {"passed", "points", "worst_abscissa",
-// "worst_margin"}, "region" (with --damping or --max-frequency: "passed",
+// "worst_margin", "worst_damping", "largest_frequency"}, "region" (with --damping or --max-frequency: "passed",
 // "node_worst_damping", "node_largest_frequency", "table_worst_damping",
-// "table_largest_frequency"), "closed_loop" (the certification's summary), "solves",
+// "table_largest_frequency"), "closed_loop" (the certification's summary),
+// "l2" (with --l2: "gamma_lmi" (min gamma at the nodes), "gamma_design",
+// "dense_margin", "verdict" and "gamma" of the tabulated loop's L2
+// certification (gamma null when not certified), "guarantee"), "solves",
 // "summary". Exit status 0 whatever the verdict; 2 for bad usage or input.
 #include <iostream>
 #include <limits>
@@ -33,7 +44,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: lpv synthesize FILE|lesson [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] [--effort MU] "
-    "[--damping Z] [--max-frequency W] [--table-out T.json] [--solver ipopt|csdp] [--json]; lesson also [--nodes 0,0.5,1] "
+    "[--damping Z] [--max-frequency W] [--l2] [--polya D] [--table-out T.json] [--solver ipopt|csdp] [--json]; lesson also [--nodes 0,0.5,1] "
     "[--rate 0.9]";
 
 }  // namespace
@@ -44,6 +55,7 @@ SynthesisOptions ParseSynthesisOptions(const ParsedOptions& parsed, double defau
   options.decay_rate = parsed.Number("--decay", 0.0, 1e6).value_or(default_decay);
   options.effort_bound = parsed.Number("--effort", 0.0, 1e12, true).value_or(options.effort_bound);
   options.region.min_damping = parsed.Number("--damping", 0.0, 0.999999).value_or(0.0);
+  if (auto d = parsed.Integer("--polya", 0, 8)) options.polya_order = static_cast<int>(*d);
   options.region.max_frequency =
       parsed.Number("--max-frequency", 0.0, 1e12, true).value_or(std::numeric_limits<double>::infinity());
   return options;
@@ -58,22 +70,31 @@ nlohmann::ordered_json RegionJson(const RegionCheck& region) {
 }
 
 int RunSynthesize(const Args& args) {
-  const ParsedOptions parsed(args, {"--json"},
+  const ParsedOptions parsed(args, {"--json", "--l2"},
                              {"--lyapunov", "--decay", "--effort", "--table-out", "--solver", "--nodes", "--rate", "--damping",
-                              "--max-frequency"},
+                              "--max-frequency", "--polya"},
                              kUsage);
   parsed.RequirePositional(1, "FILE or lesson");
-  if (parsed.positional()[0] == "lesson") return RunSynthesizeLesson(parsed);
+  if (parsed.positional()[0] == "lesson") {
+    if (parsed.Flag("--l2")) throw UsageError{"--l2 needs a problem file with the channel w -> z (B, C)\n" + std::string(kUsage)};
+    return RunSynthesizeLesson(parsed);
+  }
   if (parsed.Has("--nodes") || parsed.Has("--rate")) {
     throw UsageError{"--nodes and --rate apply to 'lesson' only\n" + std::string(kUsage)};
   }
   SynthesisOptions options = ParseSynthesisOptions(parsed, 0.0);
+  options.l2 = parsed.Flag("--l2");
   std::unique_ptr<LmiSolver> solver = MakeNamedSolver(parsed.Text("--solver").value_or("ipopt"));
   const std::string file = parsed.positional()[0];
   const LpvProblem problem = LoadProblemFile(file);
   const SynthesisReport r = SynthesizeModel(problem.model, *solver, options);
   if (auto out = parsed.Text("--table-out")) {
-    if (!r.table) ThrowInputError(*out, "--table-out", "no table: the synthesis did not produce a controller");
+    if (!r.table) {
+      ThrowInputError(*out, "--table-out",
+                      problem.model.scheduling() == LpvModel::Scheduling::kSimplex
+                          ? "no table: a polytopic model has vertex gains K(alpha) = sum alpha_i K_i, not a rectilinear table"
+                          : "no table: the synthesis did not produce a controller");
+    }
     r.table->Save(*out);
   }
   if (parsed.Flag("--json")) {
@@ -81,14 +102,30 @@ int RunSynthesize(const Args& args) {
     Json j;
     j["verdict"] = VerdictName(r.verdict);
     Json K = Json::array();
-    for (std::size_t k = 0; k < r.K.size(); ++k) K.push_back({{"rho", VectorJson(r.nodes[k])}, {"K", MatrixJson(r.K[k])}});
+    const bool polytope = problem.model.scheduling() == LpvModel::Scheduling::kSimplex;
+    for (std::size_t k = 0; k < r.K.size(); ++k) {
+      if (polytope) {
+        K.push_back({{"vertex", k + 1}, {"alpha", VectorJson(r.nodes[k])}, {"K", MatrixJson(r.K[k])}});
+      } else {
+        K.push_back({{"rho", VectorJson(r.nodes[k])}, {"K", MatrixJson(r.K[k])}});
+      }
+    }
     j["K"] = K;
     j["margin"] = r.margin;
     j["lmi_check"] = r.lmi_verdict.summary;
     j["dense_check"] = {{"passed", r.dense.passed}, {"points", r.dense.points}, {"worst_abscissa", r.dense.worst_abscissa},
-                        {"worst_margin", r.dense.worst_margin}};
+                        {"worst_margin", NumberOrNull(r.dense.worst_margin)}, {"worst_damping", r.dense.worst_damping},
+                        {"largest_frequency", r.dense.largest_frequency}};
     j["closed_loop"] = r.closed_loop.summary;
     if (r.region.checked) j["region"] = RegionJson(r.region);
+    if (r.l2.requested) {
+      j["l2"] = {{"gamma_lmi", NumberOrNull(r.l2.gamma_lmi)},
+                 {"gamma_design", NumberOrNull(r.l2.gamma_design)},
+                 {"dense_margin", NumberOrNull(r.l2.dense_margin)},
+                 {"verdict", VerdictName(r.l2.certified.verdict)},
+                 {"gamma", NumberOrNull(r.l2.certified.gamma)},
+                 {"guarantee", CertificateGuaranteeName(r.l2.certified.guarantee)}};
+    }
     j["solves"] = r.solves;
     j["summary"] = r.summary;
     j["file"] = file;

@@ -104,6 +104,7 @@ std::vector<std::pair<std::string, const ParameterMatrix*>> Matrices(const LpvMo
   if (m.has_c()) list.emplace_back("C", &m.c());
   if (m.has_d()) list.emplace_back("D", &m.d());
   if (m.has_bu()) list.emplace_back("Bu", &m.bu());
+  if (m.has_du()) list.emplace_back("Du", &m.du());
   return list;
 }
 

@@ -82,6 +82,7 @@ LpvModel::LpvModel(LpvModelData data, const std::string& source) : data_(std::mo
   if (data_.c) all.push_back({"C", &*data_.c});
   if (data_.d) all.push_back({"D", &*data_.d});
   if (data_.bu) all.push_back({"Bu", &*data_.bu});
+  if (data_.du) all.push_back({"Du", &*data_.du});
 
   // Sizes.
   if (data_.b && data_.b->rows() != n) {
@@ -105,6 +106,17 @@ LpvModel::LpvModel(LpvModelData data, const std::string& source) : data_(std::mo
                       "D must be " + std::to_string(data_.c->rows()) + "x" +
                           std::to_string(data_.b->cols()) + " (rows of C x columns of B)",
                       SizeText(*data_.d));
+    }
+  }
+
+  if (data_.du) {
+    if (!data_.bu) ThrowInputError(source, "Du", "Du is given without Bu (Du maps the control inputs u of Bu)");
+    if (!data_.c) ThrowInputError(source, "Du", "Du is given without C (Du feeds the outputs z of C)");
+    if (data_.du->rows() != data_.c->rows() || data_.du->cols() != data_.bu->cols()) {
+      ThrowInputError(source, "Du",
+                      "Du must be " + std::to_string(data_.c->rows()) + "x" +
+                          std::to_string(data_.bu->cols()) + " (rows of C x columns of Bu)",
+                      SizeText(*data_.du));
     }
   }
 
@@ -189,5 +201,6 @@ const ParameterMatrix& LpvModel::b() const { return Required(data_.b, "B"); }
 const ParameterMatrix& LpvModel::c() const { return Required(data_.c, "C"); }
 const ParameterMatrix& LpvModel::d() const { return Required(data_.d, "D"); }
 const ParameterMatrix& LpvModel::bu() const { return Required(data_.bu, "Bu"); }
+const ParameterMatrix& LpvModel::du() const { return Required(data_.du, "Du"); }
 
 }  // namespace lpv

@@ -1,5 +1,5 @@
 // Linear parameter-varying model
-//   dx/dt = A(rho) x + B(rho) w + Bu(rho) u,   z = C(rho) x + D(rho) w
+//   dx/dt = A(rho) x + B(rho) w + Bu(rho) u,   z = C(rho) x + D(rho) w + Du(rho) u
 // with named, unit-tagged states x (n), disturbances w (m_w), control inputs
 // u (m_u) and performance outputs z (p), scheduled either by a ParameterSet
 // (constant, polynomial and gridded matrices) or by the weights alpha of a
@@ -25,8 +25,9 @@ struct LpvModelData {
   /// n x n state matrix (required).
   ParameterMatrix a;
   /// n x m_w disturbance input, p x n output, p x m_w feedthrough, n x m_u
-  /// control input. D needs B and C.
-  std::optional<ParameterMatrix> b, c, d, bu;
+  /// control input, p x m_u control feedthrough to z (the control penalty of
+  /// an L2 design). D needs B and C; Du needs Bu and C.
+  std::optional<ParameterMatrix> b, c, d, bu, du;
   /// Bound on |d alpha_i / dt| of a polytopic model (unbounded when absent).
   std::optional<RateBound> simplex_rate;
   /// Signal names; absent lists become x0.., w0.., u0.., z0.. without units.
@@ -46,7 +47,7 @@ class LpvModel {
   /// and field "A", "B", "C", "D", "Bu", "simplex_rate", "states", ... when
   ///  - A is empty or not square;
   ///  - B or Bu has not n rows, C has not n columns, D is not p x m_w or is
-  ///    given without B and C;
+  ///    given without B and C, Du is not p x m_u or is given without Bu and C;
   ///  - a polynomial matrix is over a different number of parameters, or a
   ///    gridded matrix over a different grid, than `parameters` (whose
   ///    Grid() is the required one);
@@ -79,11 +80,13 @@ class LpvModel {
   bool has_c() const { return data_.c.has_value(); }
   bool has_d() const { return data_.d.has_value(); }
   bool has_bu() const { return data_.bu.has_value(); }
+  bool has_du() const { return data_.du.has_value(); }
   /// The optional matrices; each throws std::logic_error when absent.
   const ParameterMatrix& b() const;
   const ParameterMatrix& c() const;
   const ParameterMatrix& d() const;
   const ParameterMatrix& bu() const;
+  const ParameterMatrix& du() const;
 
   /// States (n), disturbances (m_w), control inputs (m_u), outputs (p).
   const SignalList& states() const { return *data_.states; }

@@ -452,7 +452,7 @@ ParameterMatrix ProblemReader::ReadParameterMatrix(const Json& j, const std::str
 LpvProblem ProblemReader::Read(const Json& doc) {
   if (!doc.is_object()) Fail("", "expected a JSON object at the top level", Describe(doc));
   CheckKeys(doc, "",
-            {"format", "name", "parameters", "A", "B", "C", "D", "Bu", "simplex_rate", "states",
+            {"format", "name", "parameters", "A", "B", "C", "D", "Bu", "Du", "simplex_rate", "states",
              "disturbances", "inputs", "outputs", "reference"});
   std::string reference;
   if (doc.contains("reference")) {
@@ -487,6 +487,7 @@ LpvProblem ProblemReader::Read(const Json& doc) {
   if (doc.contains("C")) data.c = ReadParameterMatrix(doc["C"], "C", data.parameters);
   if (doc.contains("D")) data.d = ReadParameterMatrix(doc["D"], "D", data.parameters);
   if (doc.contains("Bu")) data.bu = ReadParameterMatrix(doc["Bu"], "Bu", data.parameters);
+  if (doc.contains("Du")) data.du = ReadParameterMatrix(doc["Du"], "Du", data.parameters);
 
   if (doc.contains("simplex_rate")) {
     const Json& j = doc["simplex_rate"];

@@ -1,5 +1,5 @@
 // Loader of "lpv-problem/1" files (FORMATS.md): an LPV system
-//   dx/dt = A(rho) x + B(rho) w + Bu(rho) u,   z = C(rho) x + D(rho) w.
+//   dx/dt = A(rho) x + B(rho) w + Bu(rho) u,   z = C(rho) x + D(rho) w + Du(rho) u.
 //
 // Accepted document (a JSON object; every other top-level key is rejected
 // with its name, so that a misspelt "Bu" or "parameter" cannot be silently
@@ -18,6 +18,9 @@
 //   "A":            matrix (required, n x n)
 //   "B", "C", "D", "Bu": matrices (optional; n x m_w, p x n, p x m_w, n x m_u;
 //                   D needs B and C)
+//   "Du" (extension, optional): p x m_u matrix, the control's feedthrough to
+//                   z (the control penalty of `lpv synthesize --l2`); needs
+//                   Bu and C
 //   "simplex_rate": number >= 0 bounding |d alpha_i/dt| (polytopic models only)
 //   "reference" (extension, optional): a JSON object, kept as text in
 //                                         LpvProblem::reference (catalog

@@ -114,11 +114,7 @@ StateFeedbackLmi BuildStateFeedbackLmi(const MatrixFunction& A, const MatrixFunc
       if (static_cast<std::size_t>(v.size()) != basis.dims() || !v.allFinite()) {
         ThrowInputError(kSource, "rate_vertices", "each must have " + std::to_string(basis.dims()) + " finite entries");
       }
-      Eigen::VectorXd rate = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(basis.size()));
-      for (std::size_t j = 0; j < basis.dims(); ++j) {
-        const double vj = v(static_cast<Eigen::Index>(j));
-        if (vj != 0.0 && basis.depends[j]) rate += vj * basis.Derivatives(rho, j);
-      }
+      const Eigen::VectorXd rate = basis.RateDerivatives(rho, v);
       LmiExpression inner = a * Y + Y * a.transpose() - BW - BW.Transposed() + (2.0 * options.decay_rate) * Y;
       for (std::size_t k = 0; k < basis.size(); ++k) {
         const double r = rate(static_cast<Eigen::Index>(k));

@@ -14,6 +14,7 @@
 #include "lpv/analysis/sample_points.h"
 #include "lpv/analysis/symmetric_eigen.h"
 #include "lpv/core/error.h"
+#include "lpv/synthesis/polytopic_synthesis.h"
 #include "lpv/synthesis/state_feedback_lmi.h"
 
 namespace lpv {
@@ -52,6 +53,79 @@ std::vector<std::vector<double>> Refined(const std::vector<std::vector<double>>&
   return out;
 }
 
+// The stability design (state_feedback_lmi.h): the margin form, or when
+// that gives no verified point the homogeneous feasibility form. Sets the
+// report's Y, W, margin and LMI verdict; false when the report is final
+// (infeasible or unknown, with its summary).
+bool StabilityDesign(const MatrixFunction& A, const MatrixFunction& Bu, const std::vector<Eigen::VectorXd>& rates,
+                     LyapunovLmiOptions lmi_options, LmiSolver& solver, const SynthesisOptions& options,
+                     SynthesisReport* report) {
+  StateFeedbackLmi lmi = BuildStateFeedbackLmi(A, Bu, report->basis, report->nodes, rates, lmi_options,
+                                               options.effort_bound, options.region);
+  LmiSolution solution = solver.Solve(lmi.problem, options.solve);
+  ++report->solves;
+  report->solver = solution.solver;
+  const bool solved = solution.x.size() == lmi.problem.num_scalars();
+  const double t_star = solved ? solution.x(lmi.problem.variable(lmi.t).offset) : std::numeric_limits<double>::quiet_NaN();
+  if (solved && t_star > 0.0) {
+    // Verify at half the margin (a strictly feasible point with room).
+    solution.x(lmi.problem.variable(lmi.t).offset) = 0.5 * t_star;
+    report->lmi_verdict = Verify(lmi.problem, solution, options.verdict);
+    report->margin = t_star;
+  }
+  if (report->lmi_verdict.verdict == Verdict::kFeasible) {
+    report->effort_bound_met = true;
+    for (VariableId v : lmi.Y) report->Y.push_back(lmi.problem.VariableValue(v, solution.x));
+    for (VariableId v : lmi.W) report->W.push_back(lmi.problem.VariableValue(v, solution.x));
+  } else {
+    // The homogeneous feasibility form decides whether any controller of
+    // the class exists at the samples (whatever its gains); when one does,
+    // its Y and W are the design.
+    lmi_options.form = LyapunovLmiOptions::Form::kFeasibility;
+    const StateFeedbackLmi feasibility =
+        BuildStateFeedbackLmi(A, Bu, report->basis, report->nodes, rates, lmi_options, 1e3, options.region);
+    const LmiSolution s = solver.Solve(feasibility.problem, options.solve);
+    ++report->solves;
+    report->lmi_verdict = Verify(feasibility.problem, s, options.verdict);
+    report->margin = 0.0;
+    if (report->lmi_verdict.verdict != Verdict::kFeasible) {
+      report->verdict = report->lmi_verdict.verdict == Verdict::kInfeasible ? Verdict::kInfeasible : Verdict::kUnknown;
+      std::ostringstream out;
+      out << (report->verdict == Verdict::kInfeasible ? "infeasible: no state feedback of the class stabilises the samples ("
+                                                     : "unknown: the synthesis LMI was not solved (")
+          << report->lmi_verdict.summary << ")";
+      report->summary = out.str();
+      return false;
+    }
+    for (VariableId v : feasibility.Y) report->Y.push_back(feasibility.problem.VariableValue(v, s.x));
+    for (VariableId v : feasibility.W) report->W.push_back(feasibility.problem.VariableValue(v, s.x));
+  }
+  return true;
+}
+
+// The L2 design (l2_synthesis_lmi.h); false when the report is final.
+bool L2DesignStep(const MatrixFunction& A, const MatrixFunction& Bu, const L2Channel& channel,
+                  const std::vector<Eigen::VectorXd>& rates, const LyapunovLmiOptions& lmi_options, LmiSolver& solver,
+                  const SynthesisOptions& options, SynthesisReport* report) {
+  const L2Design design = SolveL2Design(A, Bu, channel, report->basis, report->nodes, rates, lmi_options,
+                                        options.effort_bound, options.l2_slack, solver, options.solve, options.verdict);
+  report->solves += design.solves;
+  report->solver = design.solver;
+  report->lmi_verdict = design.lmi_verdict;
+  report->l2.gamma_lmi = design.gamma_lmi;
+  report->l2.gamma_design = design.gamma_design;
+  if (design.verdict != Verdict::kFeasible) {
+    report->verdict = design.verdict;
+    report->summary = design.summary;
+    return false;
+  }
+  report->margin = design.margin;
+  report->effort_bound_met = true;
+  report->Y = design.Y;
+  report->W = design.W;
+  return true;
+}
+
 }  // namespace
 
 void SynthesisOptions::Check() const {
@@ -68,6 +142,11 @@ void SynthesisOptions::Check() const {
   if (!(region.max_frequency > 0.0)) {
     ThrowInputError(kSource, "max_frequency", "must be > 0", FormatNumber(region.max_frequency));
   }
+  if (!(l2_slack > 0.0) || !std::isfinite(l2_slack)) ThrowInputError(kSource, "l2_slack", "must be finite and > 0", FormatNumber(l2_slack));
+  if (l2 && region.active()) {
+    ThrowInputError(kSource, "region", "a pole region is not combined with an L2 design (not implemented); drop one of them");
+  }
+  if (polya_order < 0 || polya_order > 8) ThrowInputError(kSource, "polya_order", "must be in 0..8", std::to_string(polya_order));
   if (min_axis_samples < 2 || min_axis_samples > 1000) ThrowInputError(kSource, "min_axis_samples", "must be in 2..1000");
   if (dense_subdivisions < 1 || dense_subdivisions > 1000) ThrowInputError(kSource, "dense_subdivisions", "must be in 1..1000");
 }
@@ -76,18 +155,30 @@ SynthesisReport SynthesizeModel(const LpvModel& model, LmiSolver& solver, const 
   options.Check();
   const std::string source = "LPV model '" + model.name() + "'";
   if (!model.has_bu()) ThrowInputError(source, "Bu", "synthesis needs the control input matrix Bu");
-  if (model.scheduling() == LpvModel::Scheduling::kSimplex) {
-    ThrowInputError(source, "A", "synthesis needs a parameter box (a polytope has no nodes for a gain table)");
-  }
+  if (model.scheduling() == LpvModel::Scheduling::kSimplex) return SynthesizePolytope(model, solver, options);
   const std::size_t d = model.parameters().size();
+  L2Channel channel;
+  if (options.l2) {
+    if (!model.has_b() || !model.has_c()) {
+      ThrowInputError(source, model.has_b() ? "C" : "B", "an L2 design needs the channel w -> z: B and C (D, Du optional)");
+    }
+    const Eigen::Index p = static_cast<Eigen::Index>(model.n_outputs());
+    channel.B = MakeFunction(model.b(), d);
+    channel.C = MakeFunction(model.c(), d);
+    channel.D = model.has_d() ? MakeFunction(model.d(), d)
+                              : MakeConstantFunction(Eigen::MatrixXd::Zero(p, static_cast<Eigen::Index>(model.n_disturbances())), d);
+    channel.Du = model.has_du() ? MakeFunction(model.du(), d)
+                                : MakeConstantFunction(Eigen::MatrixXd::Zero(p, static_cast<Eigen::Index>(model.n_inputs())), d);
+  }
   return Synthesize(MakeFunction(model.a(), d), MakeFunction(model.bu(), d), model.parameters(), model.states(),
-                    model.inputs(), model.name(), solver, options);
+                    model.inputs(), model.name(), solver, options, options.l2 ? &channel : nullptr);
 }
 
 SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& Bu, const ParameterSet& parameters,
                            const SignalList& states, const SignalList& inputs, const std::string& name,
-                           LmiSolver& solver, const SynthesisOptions& options) {
+                           LmiSolver& solver, const SynthesisOptions& options, const L2Channel* channel) {
   options.Check();
+  if (options.l2 && channel == nullptr) ThrowInputError(kSource, "channel", "an L2 design needs the channel w -> z");
   const std::size_t d = parameters.size();
   if (A->dims() != d || Bu->dims() != d || A->rows() != A->cols() || Bu->rows() != A->rows()) {
     ThrowInputError(kSource, "A, Bu", "need A n x n and Bu n x m over the parameters");
@@ -105,7 +196,10 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
   SynthesisReport report;
   report.basis = MakeLyapunovBasis(options.lyapunov, parameters);
   const std::vector<Eigen::VectorXd> rates = RateVertices(report.basis, parameters);
-  report.node_axes = SampleAxes(parameters, MergedBreakpoints({A, Bu}, d), options.min_axis_samples);
+  std::vector<MatrixFunctionPtr> shaping{A, Bu};
+  if (options.l2) shaping.insert(shaping.end(), {channel->B, channel->C, channel->D, channel->Du});
+  report.node_axes = SampleAxes(parameters, MergedBreakpoints(shaping, d), options.min_axis_samples);
+  report.l2.requested = options.l2;
   report.nodes = ProductPoints(report.node_axes);
   std::vector<std::string> names;
   for (const Parameter& p : parameters.parameters()) names.push_back(p.name());
@@ -114,46 +208,9 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
   lmi_options.decay_rate = options.decay_rate;
   lmi_options.condition_bound = options.condition_bound;
   lmi_options.parameter_names = names;
-  StateFeedbackLmi lmi = BuildStateFeedbackLmi(*A, *Bu, report.basis, report.nodes, rates, lmi_options,
-                                               options.effort_bound, options.region);
-  LmiSolution solution = solver.Solve(lmi.problem, options.solve);
-  ++report.solves;
-  report.solver = solution.solver;
-  const bool solved = solution.x.size() == lmi.problem.num_scalars();
-  const double t_star = solved ? solution.x(lmi.problem.variable(lmi.t).offset) : std::numeric_limits<double>::quiet_NaN();
-  if (solved && t_star > 0.0) {
-    // Verify at half the margin (a strictly feasible point with room).
-    solution.x(lmi.problem.variable(lmi.t).offset) = 0.5 * t_star;
-    report.lmi_verdict = Verify(lmi.problem, solution, options.verdict);
-    report.margin = t_star;
-  }
-  if (report.lmi_verdict.verdict == Verdict::kFeasible) {
-    report.effort_bound_met = true;
-    for (VariableId v : lmi.Y) report.Y.push_back(lmi.problem.VariableValue(v, solution.x));
-    for (VariableId v : lmi.W) report.W.push_back(lmi.problem.VariableValue(v, solution.x));
-  } else {
-    // The homogeneous feasibility form decides whether any controller of
-    // the class exists at the samples (whatever its gains); when one does,
-    // its Y and W are the design.
-    lmi_options.form = LyapunovLmiOptions::Form::kFeasibility;
-    const StateFeedbackLmi feasibility =
-        BuildStateFeedbackLmi(*A, *Bu, report.basis, report.nodes, rates, lmi_options, 1e3, options.region);
-    const LmiSolution s = solver.Solve(feasibility.problem, options.solve);
-    ++report.solves;
-    report.lmi_verdict = Verify(feasibility.problem, s, options.verdict);
-    report.margin = 0.0;
-    if (report.lmi_verdict.verdict != Verdict::kFeasible) {
-      report.verdict = report.lmi_verdict.verdict == Verdict::kInfeasible ? Verdict::kInfeasible : Verdict::kUnknown;
-      std::ostringstream out;
-      out << (report.verdict == Verdict::kInfeasible ? "infeasible: no state feedback of the class stabilises the samples ("
-                                                     : "unknown: the synthesis LMI was not solved (")
-          << report.lmi_verdict.summary << ")";
-      report.summary = out.str();
-      return report;
-    }
-    for (VariableId v : feasibility.Y) report.Y.push_back(feasibility.problem.VariableValue(v, s.x));
-    for (VariableId v : feasibility.W) report.W.push_back(feasibility.problem.VariableValue(v, s.x));
-  }
+  const bool designed = options.l2 ? L2DesignStep(*A, *Bu, *channel, rates, lmi_options, solver, options, &report)
+                                    : StabilityDesign(*A, *Bu, rates, lmi_options, solver, options, &report);
+  if (!designed) return report;
   // K at the nodes.
   std::vector<GainNode> gains;
   for (const Eigen::VectorXd& rho : report.nodes) {
@@ -229,6 +286,18 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
       const double margin = SmallestSymmetricEigenvalue(M).value;
       report.dense.worst_margin = std::isfinite(margin) ? std::min(report.dense.worst_margin, margin)
                                                         : -std::numeric_limits<double>::infinity();
+      if (options.l2) {
+        // The bounded real lemma of the designed loop with P = Y^-1 at gamma_c.
+        const double g = report.l2.gamma_design;
+        const Eigen::MatrixXd b = channel->B->Evaluate(rho), d_w = channel->D->Evaluate(rho);
+        const Eigen::MatrixXd Ccl = channel->C->Evaluate(rho) - channel->Du->Evaluate(rho) * W * P;
+        const Eigen::Index mw = b.cols(), p = Ccl.rows();
+        Eigen::MatrixXd H(n + mw + p, n + mw + p);
+        H << -M, P * b, Ccl.transpose(), b.transpose() * P, -g * Eigen::MatrixXd::Identity(mw, mw), d_w.transpose(),
+            Ccl, d_w, -g * Eigen::MatrixXd::Identity(p, p);
+        const double l2_margin = H.allFinite() ? SmallestSymmetricEigenvalue(-H).value : -std::numeric_limits<double>::infinity();
+        report.l2.dense_margin = std::isnan(report.l2.dense_margin) ? l2_margin : std::min(report.l2.dense_margin, l2_margin);
+      }
     }
   }
   report.dense.passed = report.dense.worst_abscissa < -options.decay_rate + 1e-12 && report.dense.worst_margin > 0.0;
@@ -262,9 +331,24 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
   report.closed_loop = Certify(*closed, parameters, solver, certify);
   report.solves += report.closed_loop.solves;
   report.verdict = report.closed_loop.verdict;
+  if (options.l2) {
+    // Its L2 gain, with C_cl = C - Du K_table, by the analysis (its own P).
+    const MatrixFunctionPtr K_table = GainFunction(*report.table);
+    const MatrixFunctionPtr c_closed = Sum(channel->C, Scaled(-1.0, Product(channel->Du, K_table)));
+    L2GainOptions gain = options.l2_gain;
+    gain.lyapunov = options.lyapunov;
+    report.l2.certified = L2Gain(*closed, *channel->B, *c_closed, *channel->D, parameters, solver, gain);
+    report.solves += report.l2.certified.solves;
+    if (report.l2.certified.verdict != Verdict::kFeasible && report.verdict == Verdict::kFeasible) {
+      report.verdict = Verdict::kUnknown;
+    }
+  }
   std::ostringstream out;
   out << VerdictName(report.verdict) << ": K at " << report.nodes.size() << " nodes (" << options.lyapunov.ToString()
-      << " Y, W; " << (report.effort_bound_met ? "LMI margin " + FormatNumber(report.margin) + " with ||K|| <= " + FormatNumber(options.effort_bound)
+      << " Y, W; "
+      << (options.l2 ? "LMI margin " + FormatNumber(report.margin) + " with |u| <= " + FormatNumber(options.effort_bound) +
+                           " on x' Y^-1 x <= 1"
+          : report.effort_bound_met ? "LMI margin " + FormatNumber(report.margin) + " with ||K|| <= " + FormatNumber(options.effort_bound)
                                                 : std::string("no verified margin-form design (effort bound or pole region too tight?): "
                                                               "feasibility-form design without effort bound"))
       << ", largest ||K|| " << FormatNumber(largest_gain) << "); dense check of A - Bu W Y^-1 with P = Y^-1 at "
@@ -276,6 +360,13 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
         << FormatNumber(report.region.node_worst_damping) << ", |lambda| <= " << FormatNumber(report.region.node_largest_frequency)
         << " rad/s; tabulated loop between nodes: damping >= " << FormatNumber(report.region.table_worst_damping)
         << ", |lambda| <= " << FormatNumber(report.region.table_largest_frequency) << " rad/s)";
+  }
+  if (options.l2) {
+    out << "; L2: min gamma at the nodes " << FormatNumber(report.l2.gamma_lmi) << ", designed for "
+        << FormatNumber(report.l2.gamma_design) << " (dense check of the bounded real lemma with P = Y^-1: margin "
+        << FormatNumber(report.l2.dense_margin) << "), tabulated loop's certified gain "
+        << (report.l2.certified.verdict == Verdict::kFeasible ? FormatNumber(report.l2.certified.gamma)
+                                                              : std::string("none (") + report.l2.certified.summary + ")");
   }
   out << "; the tabulated loop as the runtime interpolates it: " << report.closed_loop.summary;
   report.summary = out.str();

@@ -11,21 +11,25 @@
 //    Bu(rho) K_table(rho) with the table's interpolation, by Certify with
 //    the requested class (the §5.1 cross terms included). The verdict is
 //    that certificate's: feasible only over the whole set.
-// Box parameter sets only (a polytope has no nodes for a table); parameters
-// with an unbounded rate keep Y and W constant in them (lyapunov_basis.h).
+// Box parameter sets here (polytopes: polytopic_synthesis.h, vertex gains
+// without a table); parameters with an unbounded rate keep Y and W
+// constant in them (lyapunov_basis.h).
 #ifndef LPV_SYNTHESIS_SYNTHESIS_H_
 #define LPV_SYNTHESIS_SYNTHESIS_H_
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "lpv/analysis/certify.h"
+#include "lpv/analysis/l2_gain.h"
 #include "lpv/lmi/lmi_solver.h"
 #include "lpv/lmi/verdict.h"
 #include "lpv/model/lpv_model.h"
 #include "lpv/schedule/gain_table.h"
+#include "lpv/synthesis/l2_synthesis_lmi.h"
 #include "lpv/synthesis/state_feedback_lmi.h"
 
 namespace lpv {
@@ -46,6 +50,9 @@ struct SynthesisOptions {
   /// Damping and natural-frequency bounds on every frozen loop at the nodes
   /// (state_feedback_lmi.h; default none).
   PoleRegion region;
+  /// Polya order d of the polytopic synthesis with a polytopic Bu
+  /// (polytopic_synthesis.h; 0..8).
+  int polya_order = 0;
   int min_axis_samples = 5;      ///< sample and node axes (SampleAxes)
   int dense_subdivisions = 8;    ///< of each node interval, for the dense check
   LmiSolveOptions solve;
@@ -59,6 +66,16 @@ struct SynthesisOptions {
   /// table's references are `references` (p signals). Empty: Kr is m x 0.
   Eigen::MatrixXd tracked_output;
   SignalList references;
+  /// An L2 design (l2_synthesis_lmi.h) instead of the stability margin:
+  /// minimise the bound gamma on ||z||_2 / ||w||_2 at the nodes, design at
+  /// gamma_c = gamma_lmi (1 + l2_slack), and certify the tabulated loop's
+  /// L2 gain over the whole set (L2GainReport; its lyapunov is set from
+  /// above). The effort bound is then |u| <= mu on {x' Y^-1 x <= 1} (not a
+  /// bound on ||K||, since Y is not normalised). Not combined with a pole
+  /// region (InputError).
+  bool l2 = false;
+  double l2_slack = 0.05;  ///< > 0
+  L2GainOptions l2_gain;
   /// Throws InputError for values outside their ranges.
   void Check() const;
 };
@@ -93,6 +110,20 @@ struct RegionCheck {
   double table_worst_damping = 1.0, table_largest_frequency = 0.0;
 };
 
+/// The L2 part of a synthesis (SynthesisOptions::l2).
+struct L2SynthesisCheck {
+  bool requested = false;
+  double gamma_lmi = std::numeric_limits<double>::quiet_NaN();     ///< min gamma at the nodes
+  double gamma_design = std::numeric_limits<double>::quiet_NaN();  ///< gamma_c of the design
+  /// The dense check's smallest lambda_min of minus the bounded real
+  /// matrix of A - Bu W Y^-1, C - Du W Y^-1 with P = Y^-1 at gamma_c (over the
+  /// dense points and rate vertices; > 0: the design's bound holds there).
+  double dense_margin = std::numeric_limits<double>::quiet_NaN();
+  /// The tabulated loop's L2 gain bound over the whole set (independent of
+  /// the design's Y): certified.gamma is the product's answer.
+  L2GainReport certified;
+};
+
 struct SynthesisReport {
   /// Of the tabulated loop's certification (feasible: certified over the
   /// whole set); infeasible when the synthesis LMI is proven infeasible.
@@ -111,24 +142,29 @@ struct SynthesisReport {
   SynthesisDenseCheck dense;
   RegionCheck region;
   CertifyReport closed_loop;  ///< the tabulated loop's certification
+  L2SynthesisCheck l2;
   std::string solver;
   int solves = 0;
   std::string summary;
 };
 
-/// Synthesises u = -K(rho) x for `model` (needs Bu; box parameters).
-/// Throws InputError for a model without Bu, a polytopic model, or invalid
+/// Synthesises u = -K(rho) x for `model` (needs Bu; with options.l2 also B
+/// and C, while D and Du default to zero). A polytopic model goes to
+/// SynthesizePolytope (polytopic_synthesis.h: vertex gains, constant Y).
+/// Throws InputError for a model without Bu (or B, C for l2), or invalid
 /// options.
 SynthesisReport SynthesizeModel(const LpvModel& model, LmiSolver& solver, const SynthesisOptions& options);
 
 /// The same for A (n x n) and Bu (n x m) given as functions over the box of
 /// `parameters` (nodes from the parameters' grids and the functions'
 /// breakpoints); `states` and `inputs` name the table's signals and `name`
-/// the table. Throws InputError for size mismatches, a tracked output of the
-/// wrong size or with singular DC gain at a node, or invalid options.
+/// the table; `channel` is the performance channel of an L2 design (needed
+/// when options.l2, ignored otherwise). Throws InputError for size
+/// mismatches, a tracked output of the wrong size or with singular DC gain
+/// at a node, a missing channel, or invalid options.
 SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& Bu, const ParameterSet& parameters,
                            const SignalList& states, const SignalList& inputs, const std::string& name,
-                           LmiSolver& solver, const SynthesisOptions& options);
+                           LmiSolver& solver, const SynthesisOptions& options, const L2Channel* channel = nullptr);
 
 }  // namespace lpv
 

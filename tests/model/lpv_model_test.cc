@@ -48,6 +48,17 @@ TEST(LpvModelTest, SizesAndAnonymousSignals) {
   EXPECT_EQ(m.outputs()[2].name, "z2");
 }
 
+TEST(LpvModelTest, ControlFeedthroughDuIsKept) {
+  LpvModelData data = TwoStateData();
+  data.du = ParameterMatrix::Constant(Eigen::MatrixXd::Ones(3, 4));
+  const LpvModel m(data, "model.json");
+  ASSERT_TRUE(m.has_du());
+  EXPECT_EQ(m.du().rows(), 3);
+  EXPECT_EQ(m.du().cols(), 4);
+  EXPECT_FALSE(LpvModel(TwoStateData()).has_du());
+  EXPECT_THROW(LpvModel(TwoStateData()).du(), std::logic_error);
+}
+
 TEST(LpvModelTest, OptionalMatricesMayBeAbsent) {
   LpvModelData data;
   data.a = Zeros(3, 3);
@@ -78,6 +89,21 @@ TEST(LpvModelTest, SizeErrorsNameFieldAndSizes) {
       {"D without C", [](LpvModelData* d) { d->c.reset(); }, "model.json: D: D is given without C"},
       {"Bu rows", [](LpvModelData* d) { d->bu = Zeros(1, 4); },
        "model.json: Bu: Bu must have 2 rows"},
+      {"Du size", [](LpvModelData* d) { d->du = Zeros(3, 1); },
+       "model.json: Du: Du must be 3x4 (rows of C x columns of Bu) (got 3x1)"},
+      {"Du without Bu",
+       [](LpvModelData* d) {
+         d->du = Zeros(3, 4);
+         d->bu.reset();
+       },
+       "model.json: Du: Du is given without Bu"},
+      {"Du without C",
+       [](LpvModelData* d) {
+         d->du = Zeros(3, 4);
+         d->c.reset();
+         d->d.reset();
+       },
+       "model.json: Du: Du is given without C"},
       {"states length",
        [](LpvModelData* d) {
          d->states = SignalList(std::vector<Signal>{{"p", "m"}});

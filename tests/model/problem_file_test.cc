@@ -226,6 +226,8 @@ std::vector<MalformedCase> MalformedCases() {
       {"D wrong size", Variant(s, R"("D": [[0]])", R"("D": [[0, 0]])"), "D", "1x2"},
       {"D without B", Variant(s, R"("B": [[1], [0]],)", ""), "D", ""},
       {"Bu wrong rows", Variant(s, R"("D": [[0]])", R"("D": [[0]], "Bu": [[1]])"), "Bu", "1x1"},
+      {"Du wrong size", Variant(s, R"("D": [[0]])", R"("D": [[0]], "Bu": [[1], [0]], "Du": [[1, 2]])"), "Du", "1x2"},
+      {"Du without Bu", Variant(s, R"("D": [[0]])", R"("D": [[0]], "Du": [[1]])"), "Du", ""},
       // --- Polytopes.
       {"vertex counts differ",
        Variant(kPolytope, R"([[[1], [0]], [[0], [1]]])", R"([[[1], [0]], [[0], [1]], [[1], [1]]])"),
@@ -381,6 +383,16 @@ TEST(ProblemFileTest, UnitsAndSignalNamesAreKept) {
   EXPECT_EQ(m.states()[0], (Signal{"pos", "m"}));
   EXPECT_EQ(m.states()[1], (Signal{"vel", ""}));
   EXPECT_EQ(m.inputs()[0], (Signal{"force", "N"}));
+}
+
+TEST(ProblemFileTest, ControlFeedthroughDuIsRead) {
+  const std::string text = R"({"format": "lpv-problem/1",
+    "parameters": [{"name": "v", "min": 10, "max": 20}],
+    "A": [[-1, 0], [0, -2]], "Bu": [[1], [0]], "B": [[0], [1]], "C": [[1, 0], [0, 0]],
+    "Du": {"affine": {"1": [[0], [1]], "v": [[0], [0.1]]}}})";
+  const LpvModel m = ParseProblem(text, kSource).model;
+  ASSERT_TRUE(m.has_du());
+  EXPECT_DOUBLE_EQ(m.du().Evaluate(Eigen::VectorXd::Constant(1, 10.0))(1, 0), 2.0);
 }
 
 TEST(ProblemFileTest, MonomialsMapToExponents) {

@@ -2,7 +2,9 @@
 // independently of the synthesis (frozen closed-loop eigenvalues and the
 // Lyapunov inequality with P = Y^-1 on a dense grid, and Certify on the loop
 // as the runtime interpolates the table), on both LMI backends; an
-// uncontrollable unstable mode is proven infeasible; the effort bound holds.
+// uncontrollable unstable mode is proven infeasible; the effort bound holds;
+// the L2 design's bounds against frozen H-infinity norms computed
+// independently (tests/support/hinf_reference.h).
 #include "lpv/synthesis/synthesis.h"
 
 #include <Eigen/Eigenvalues>
@@ -18,6 +20,7 @@
 #include "lpv/lmi/ipopt_solver.h"
 #include "lpv/model/problem_file.h"
 #include "tests/support/cli_runner.h"
+#include "tests/support/hinf_reference.h"
 
 namespace lpv {
 namespace {
@@ -95,8 +98,6 @@ TEST(SynthesisTest, BadInputsAreRejected) {
   std::unique_ptr<LmiSolver> solver = MakeIpoptSolver();
   const LpvProblem spring = LoadProblemFile(testing_support::ProblemPath("spring.json"));  // no Bu
   EXPECT_THROW(SynthesizeModel(spring.model, *solver, {}), InputError);
-  const LpvProblem polytope = LoadProblemFile(testing_support::ProblemPath("polytope_two_vertex.json"));
-  EXPECT_THROW(SynthesizeModel(polytope.model, *solver, {}), InputError);
   SynthesisOptions bad;
   bad.effort_bound = 0.0;
   EXPECT_THROW(SynthesizeModel(Unstable(0.5).model, *solver, bad), InputError);
@@ -123,12 +124,80 @@ TEST(SynthesisTest, CommandWritesATableThatCertifies) {
   EXPECT_EQ(testing_support::RunLpv("synthesize " + model + " --effort 0").status, 2);
 }
 
+// problems/synthesis/scheduled_oscillator_l2.json: rate-bounded (|rho'| <=
+// 0.5) L2 design with constant and affine Y, W on both backends. Checked
+// independently of the design:
+//  - no scheduled gain can do better at a node than the frozen optimum
+//    there (DGKF Riccati bisection), so gamma_lmi >= max_k gamma*(rho_k);
+//  - the tabulated loop's certified gain is at least every frozen loop's
+//    H-infinity norm at the nodes (frozen parameters are admissible
+//    trajectories), and with a constant Y at most the design bound times
+//    the analysis' slack;
+//  - the two backends agree on gamma_lmi to 1e-6 relative (measured: 3e-9
+//    constant, 4e-10 affine).
+TEST(SynthesisTest, L2DesignIsBoundedByFrozenOptimaAndCertified) {
+  const LpvProblem p = LoadProblemFile(testing_support::ProblemPath("synthesis/scheduled_oscillator_l2.json"));
+  const Eigen::MatrixXd B = p.model.b().Evaluate(Eigen::VectorXd::Zero(1)), Bu = p.model.bu().Evaluate(Eigen::VectorXd::Zero(1));
+  const Eigen::MatrixXd C = p.model.c().Evaluate(Eigen::VectorXd::Zero(1)), Du = p.model.du().Evaluate(Eigen::VectorXd::Zero(1));
+  for (const char* lyapunov : {"constant", "affine"}) {
+    std::vector<double> gammas;
+    for (const auto& solver : Backends()) {
+      SynthesisOptions o;
+      o.lyapunov = LyapunovClass::Parse(lyapunov);
+      o.l2 = true;
+      const SynthesisReport r = SynthesizeModel(p.model, *solver, o);
+      ASSERT_EQ(r.verdict, Verdict::kFeasible) << solver->name() << " " << lyapunov << ": " << r.summary;
+      ASSERT_TRUE(r.l2.requested);
+      EXPECT_GT(r.l2.dense_margin, 0.0) << r.summary;
+      EXPECT_TRUE(r.dense.passed);
+      ASSERT_EQ(r.l2.certified.verdict, Verdict::kFeasible) << r.l2.certified.summary;
+      double frozen_optimum = 0.0, frozen_norm = 0.0;
+      for (std::size_t k = 0; k < r.nodes.size(); ++k) {
+        const Eigen::MatrixXd A = p.model.a().Evaluate(r.nodes[k]);
+        // z = [C1 x; u] with C1 the first two rows of C.
+        frozen_optimum = std::max(frozen_optimum, testing::StateFeedbackHinfOptimum(A, B, Bu, C.topRows(2)));
+        frozen_norm = std::max(frozen_norm, testing::HinfNorm(A - Bu * r.K[k], B, C - Du * r.K[k]));
+      }
+      EXPECT_GE(r.l2.gamma_lmi, frozen_optimum * (1.0 - 1e-6)) << solver->name() << " " << lyapunov;
+      EXPECT_GE(r.l2.certified.gamma, frozen_norm * (1.0 - 1e-9)) << solver->name() << " " << lyapunov;
+      EXPECT_LE(frozen_norm, r.l2.gamma_design) << solver->name() << " " << lyapunov;
+      if (std::string(lyapunov) == "constant") {
+        // K is then the same everywhere and P = Y^-1 is a constant P the
+        // analysis may use at gamma_c: its optimum is at most gamma_c, its
+        // certified bound that times (1 + its slack 1e-2).
+        EXPECT_LE(r.l2.certified.gamma, r.l2.gamma_design * 1.01 + 1e-9) << solver->name();
+      }
+      gammas.push_back(r.l2.gamma_lmi);
+    }
+    EXPECT_NEAR(gammas[0], gammas[1], 1e-6 * gammas[0]) << lyapunov;
+  }
+}
+
+// The command: --l2 reports the L2 keys; a file without the channel, a
+// pole region with --l2, and --l2 on the built-in lesson are rejected.
+TEST(SynthesisTest, CommandDesignsForTheL2Gain) {
+  const std::string model = testing_support::ProblemPath("synthesis/scheduled_oscillator_l2.json");
+  const auto r = testing_support::RunLpv("synthesize " + model + " --l2 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["verdict"], "feasible");
+  EXPECT_EQ(j["l2"]["verdict"], "feasible");
+  EXPECT_GT(j["l2"]["gamma"].get<double>(), j["l2"]["gamma_lmi"].get<double>());
+  EXPECT_GT(j["l2"]["dense_margin"].get<double>(), 0.0);
+  EXPECT_EQ(j["K"].size(), 3u);  // the file's grid
+  const auto no_channel = testing_support::RunLpv("synthesize " + testing_support::ProblemPath("gridded_pitch_axis.json") + " --l2");
+  EXPECT_EQ(no_channel.status, 2);
+  EXPECT_NE(no_channel.err.find("B and C"), std::string::npos) << no_channel.err;
+  EXPECT_EQ(testing_support::RunLpv("synthesize " + model + " --l2 --damping 0.5").status, 2);
+  EXPECT_EQ(testing_support::RunLpv("synthesize lesson --l2").status, 2);
+}
+
 TEST(SynthesisTest, PoleRegionHoldsAtTheNodesByEigenvalues) {
   for (const auto& solver : Backends()) {
     SynthesisOptions o;
     o.lyapunov = LyapunovClass::Parse("affine");
-    o.region.min_damping = 0.7;
-    o.region.max_frequency = 5.0;
+    o.region.min_damping = 0.95;  // both bind: see WithoutTheRegionTheDesignLeavesIt
+    o.region.max_frequency = 1.3;
     const SynthesisReport r = SynthesizeModel(Unstable(0.5).model, *solver, o);
     ASSERT_TRUE(r.table) << solver->name() << ": " << r.summary;
     ASSERT_TRUE(r.region.checked);
@@ -144,10 +213,56 @@ TEST(SynthesisTest, PoleRegionHoldsAtTheNodesByEigenvalues) {
       // temporary would take with it before the loop runs.)
       const Eigen::Vector2cd eigenvalues = Eigen::EigenSolver<Eigen::Matrix2d>(Acl).eigenvalues();
       for (const std::complex<double>& z : eigenvalues) {
-        EXPECT_LE(std::abs(z), 5.0 * (1 + 1e-9)) << rho;
-        EXPECT_GE(-z.real() / std::abs(z), 0.7 - 1e-9) << rho;
+        EXPECT_LE(std::abs(z), 1.3 * (1 + 1e-9)) << rho;
+        EXPECT_GE(-z.real() / std::abs(z), 0.95 - 1e-9) << rho;
       }
     }
+  }
+}
+
+// The region test above is not vacuous: the same design without a region
+// leaves both the sector (damping 0.95) and the disk (|lambda| <= 1.3) at
+// some node, by eigenvalues (measured: damping 0.918 / 0.908, |lambda|
+// 1.461 / 1.450 on Ipopt / CSDP).
+TEST(SynthesisTest, WithoutTheRegionTheDesignLeavesIt) {
+  for (const auto& solver : Backends()) {
+    SynthesisOptions o;
+    o.lyapunov = LyapunovClass::Parse("affine");
+    const SynthesisReport r = SynthesizeModel(Unstable(0.5).model, *solver, o);
+    ASSERT_EQ(r.verdict, Verdict::kFeasible) << r.summary;
+    double worst_damping = 1.0, largest = 0.0;
+    for (std::size_t k = 0; k < r.nodes.size(); ++k) {
+      Eigen::Matrix2d Acl;
+      Acl << 0, 1, 1 + r.nodes[k](0), 0;
+      Acl.row(1) -= r.K[k].row(0);
+      const Eigen::Vector2cd eigenvalues = Eigen::EigenSolver<Eigen::Matrix2d>(Acl).eigenvalues();
+      for (const std::complex<double>& z : eigenvalues) {
+        worst_damping = std::min(worst_damping, -z.real() / std::abs(z));
+        largest = std::max(largest, std::abs(z));
+      }
+    }
+    EXPECT_LT(worst_damping, 0.95) << solver->name();
+    EXPECT_GT(largest, 1.3) << solver->name();
+    // The dense check reports the same quantities over the refined grid.
+    EXPECT_LE(r.dense.worst_damping, worst_damping + 1e-12);
+    EXPECT_GE(r.dense.largest_frequency, largest - 1e-12);
+  }
+}
+
+// An uncontrollable mode with damping 0.05 (x1, x2) beside a controllable
+// unstable one (x3): no gain puts every pole in the sector of damping 0.5.
+TEST(SynthesisTest, UnreachableSectorIsProvenInfeasible) {
+  const LpvProblem p = ParseProblem(R"({"format": "lpv-problem/1", "name": "sector",
+    "parameters": [{"name": "rho", "min": 0, "max": 1, "rate": 0}],
+    "A": [[-0.1, 2, 0], [-2, -0.1, 0], [0, 0, 1]], "Bu": [[0], [0], [1]]})", "sector");
+  for (const auto& solver : Backends()) {
+    SynthesisOptions o;
+    o.region.min_damping = 0.5;
+    const SynthesisReport r = SynthesizeModel(p.model, *solver, o);
+    EXPECT_EQ(r.verdict, Verdict::kInfeasible) << solver->name() << ": " << r.summary;
+    EXPECT_TRUE(r.lmi_verdict.certificate.passed) << r.lmi_verdict.summary;
+    // Without the sector the same plant is stabilised.
+    EXPECT_EQ(SynthesizeModel(p.model, *solver, {}).verdict, Verdict::kFeasible) << solver->name();
   }
 }
 
