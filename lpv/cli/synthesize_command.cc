@@ -5,7 +5,9 @@
 // and the certification of the loop the runtime will run (the table
 // interpolated). `lpv synthesize lesson` is the lesson end to end
 // (synthesize_lesson.cc). --table-out writes the gain table for the runtime (and for
-// `lpv certify FILE --table T.json`). --l2 designs for the smallest bound
+// `lpv certify FILE --table T.json`); --evidence DIR packages the
+// tabulated loop's certificate with the model and the table (lpv verify DIR
+// re-checks it). --l2 designs for the smallest bound
 // on the induced L2 gain w -> z (z = C x + D w + Du u; the file's B and C,
 // D and Du zero when absent) instead of the stability margin, and
 // certifies the tabulated loop's gain (lpv::SynthesisOptions::l2).
@@ -31,6 +33,8 @@
 #include <string>
 
 #include "lpv/analysis/certify_json.h"
+#include "lpv/analysis/evidence.h"
+#include "lpv/core/input_file.h"
 #include "lpv/cli/certify_support.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
@@ -44,7 +48,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: lpv synthesize FILE|lesson [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] [--effort MU] "
-    "[--damping Z] [--max-frequency W] [--l2] [--polya D] [--table-out T.json] [--solver ipopt|csdp] [--json]; lesson also [--nodes 0,0.5,1] "
+    "[--damping Z] [--max-frequency W] [--l2] [--polya D] [--table-out T.json] [--evidence DIR] [--solver ipopt|csdp] [--json]; lesson also [--nodes 0,0.5,1] "
     "[--rate 0.9]";
 
 }  // namespace
@@ -72,11 +76,15 @@ nlohmann::ordered_json RegionJson(const RegionCheck& region) {
 int RunSynthesize(const Args& args) {
   const ParsedOptions parsed(args, {"--json", "--l2"},
                              {"--lyapunov", "--decay", "--effort", "--table-out", "--solver", "--nodes", "--rate", "--damping",
-                              "--max-frequency", "--polya"},
+                              "--max-frequency", "--polya", "--evidence"},
                              kUsage);
   parsed.RequirePositional(1, "FILE or lesson");
   if (parsed.positional()[0] == "lesson") {
     if (parsed.Flag("--l2")) throw UsageError{"--l2 needs a problem file with the channel w -> z (B, C)\n" + std::string(kUsage)};
+    if (parsed.Has("--evidence")) {
+      throw UsageError{"--evidence applies to problem files (for the lesson: save the table with --table-out and run "
+                       "lpv certify on it)\n" + std::string(kUsage)};
+    }
     return RunSynthesizeLesson(parsed);
   }
   if (parsed.Has("--nodes") || parsed.Has("--rate")) {
@@ -86,8 +94,33 @@ int RunSynthesize(const Args& args) {
   options.l2 = parsed.Flag("--l2");
   std::unique_ptr<LmiSolver> solver = MakeNamedSolver(parsed.Text("--solver").value_or("ipopt"));
   const std::string file = parsed.positional()[0];
-  const LpvProblem problem = LoadProblemFile(file);
+  const std::string bytes = ReadInputFile(file, "problem file");
+  const LpvProblem problem = ParseProblem(bytes, file);
+  if (parsed.Has("--evidence") && problem.model.scheduling() == LpvModel::Scheduling::kSimplex) {
+    ThrowInputError(file, "--evidence", "not implemented for polytopic models (vertex gains have no gain table to package)");
+  }
   const SynthesisReport r = SynthesizeModel(problem.model, *solver, options);
+  if (auto dir = parsed.Text("--evidence")) {
+    // The tabulated loop's certificate, re-verifiable by `lpv verify DIR`
+    // from the copied model and table alone.
+    if (!r.table) ThrowInputError(*dir, "--evidence", "no table: the synthesis did not produce a controller");
+    EvidenceRequest request;
+    request.command = CommandLine("synthesize", args);
+    request.subject = "file+table";
+    request.files.push_back({"model.json", bytes});
+    request.files.push_back({"table.json", r.table->ToJson()});
+    request.settings = {{"solver", r.closed_loop.solver},
+                        {"synthesis", {{"lyapunov", options.lyapunov.ToString()},
+                                       {"decay", options.decay_rate},
+                                       {"effort_bound", options.effort_bound},
+                                       {"l2", options.l2},
+                                       {"margin", r.margin}}}};
+    request.subject_data = {{"path", file}, {"name", problem.model.name()}};
+    CertifyOptions used = options.certify;
+    used.lyapunov = options.lyapunov;
+    used.decay_rate = options.decay_rate;
+    WriteEvidence(*dir, request, r.closed_loop, used, problem.model.parameters(), r.closed_loop.axes, 0);
+  }
   if (auto out = parsed.Text("--table-out")) {
     if (!r.table) {
       ThrowInputError(*out, "--table-out",

@@ -1,5 +1,6 @@
 // `lpv verify DIR [--json]`: re-verifies an evidence package written by
-// `lpv certify ... --evidence DIR` without solving any LMI
+// `lpv certify ... --evidence DIR` (or `lpv synthesize FILE ... --evidence
+// DIR`: the synthesised table's certificate) without solving any LMI
 // (lpv::ReadEvidence checks every file's SHA-256; lpv::RecheckEvidence
 // re-checks the recorded certificate against the system rebuilt from the
 // copied model file, or from the lesson's copied gain table).

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <complex>
+#include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -122,6 +123,31 @@ TEST(SynthesisTest, CommandWritesATableThatCertifies) {
   EXPECT_EQ(nlohmann::json::parse(c.out)["verdict"], "feasible");
   EXPECT_EQ(testing_support::RunLpv("synthesize " + testing_support::ProblemPath("spring.json")).status, 2);
   EXPECT_EQ(testing_support::RunLpv("synthesize " + model + " --effort 0").status, 2);
+}
+
+// --evidence packages the tabulated loop's certificate with the model and
+// the table; lpv verify re-checks it without solving, and a tampered table
+// is caught by its checksum.
+TEST(SynthesisTest, EvidencePackageOfTheSynthesisedTableVerifies) {
+  const std::string dir = testing_support::ScratchPath("synthesis_evidence");
+  ASSERT_EQ(std::system(("rm -rf " + dir + " " + dir + "2 " + dir + "3").c_str()), 0);
+  const std::string model = testing_support::ProblemPath("gridded_pitch_axis.json");
+  const auto r = testing_support::RunLpv("synthesize " + model + " --lyapunov affine --evidence " + dir + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["verdict"], "feasible");
+  const auto v = testing_support::RunLpv("verify " + dir + " --json");
+  ASSERT_EQ(v.status, 0) << v.err;
+  const nlohmann::json j = nlohmann::json::parse(v.out);
+  EXPECT_TRUE(j["verified"].get<bool>()) << v.out;
+  EXPECT_EQ(j["subject"], "file+table");
+  EXPECT_EQ(j["recorded_verdict"], "feasible");
+  ASSERT_EQ(std::system(("sed -i '0,/40.0,/s//41.0,/' " + dir + "/table.json").c_str()), 0);
+  EXPECT_EQ(testing_support::RunLpv("verify " + dir).status, 2);
+  EXPECT_EQ(testing_support::RunLpv("synthesize lesson --evidence " + dir + "2").status, 2);
+  EXPECT_EQ(testing_support::RunLpv("synthesize " + testing_support::ProblemPath("synthesis/polytope_two_vertex_control.json") +
+                                    " --evidence " + dir + "3")
+                .status,
+            2);
 }
 
 // problems/synthesis/scheduled_oscillator_l2.json: rate-bounded (|rho'| <=
