@@ -14,7 +14,20 @@
 // "horizon", "coordinates", "evaluations", "starts", "seconds", "summary".
 // --csv writes t, the coordinates, |x| and x at the same rows. Exit status 0
 // whether or not a schedule is found; 2 for bad usage or input.
+//
+// `lpv falsify lesson [--table T.json] [--rate NU] [--amplitudes A1,A2,...]
+// ...`: the lesson's nonlinear scheduled loop (the axis with its cubic term,
+// the table's feedback with |u| <= 8; default table: the lesson's design,
+// default rate 0.9) with rho(t) chosen by the search within |rho'| <= NU
+// (lpv::FalsifyNonlinear: the schedule of the linearisation, then the
+// nonlinear loop simulated from each amplitude). --json prints "found",
+// "growth_rate" (the largest nonlinear one), "amplitude", "runs" ([{amplitude,
+// growth_rate (null when diverged), diverged, ok}]), "linearised" (found,
+// growth_rate, period, waypoints, dwells), "trajectory", "horizon",
+// "seconds", "summary".
+#include <cmath>
 #include <iostream>
+#include <memory>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -22,17 +35,25 @@
 #include "lpv/analysis/closed_loop.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
+#include "lpv/analysis/certify_json.h"
 #include "lpv/falsify/falsifier.h"
+#include "lpv/falsify/nonlinear_falsifier.h"
 #include "lpv/model/problem_file.h"
 #include "lpv/schedule/gain_table.h"
 #include "lpv/sim/csv_writer.h"
+#include "lpv/cli/number_parsing.h"
+#include "problems/lesson/lesson_axis.h"
+#include "problems/lesson/lesson_design.h"
+#include "problems/lesson/lesson_falsify.h"
+#include "problems/lesson/lesson_lpv.h"
 
 namespace lpv::cli {
 
 namespace {
 
 constexpr const char* kUsage =
-    "usage: lpv falsify FILE [--table T.json] [--rate NU] [--horizon T] [--waypoints K] [--starts N] [--seed S] [--csv FILE] [--json]";
+    "usage: lpv falsify FILE|lesson [--table T.json] [--rate NU] [--horizon T] [--waypoints K] [--starts N] [--seed S] "
+    "[--csv FILE] [--json]; lesson also [--amplitudes A1,A2,...]";
 
 nlohmann::ordered_json Rows(const Eigen::MatrixXd& m) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -44,12 +65,65 @@ nlohmann::ordered_json Rows(const Eigen::MatrixXd& m) {
   return rows;
 }
 
+// `lpv falsify lesson ...`.
+int RunFalsifyLesson(const ParsedOptions& parsed, FalsifyOptions search) {
+  NonlinearFalsifyOptions options;
+  if (std::isnan(search.rate)) search.rate = lesson::kScheduleRateLimit;
+  options.search = search;
+  if (const auto text = parsed.Text("--amplitudes")) options.amplitudes = ParseNumberList("falsify lesson", "--amplitudes", *text);
+  std::shared_ptr<const GainTable> table;
+  std::string subject = "the lesson's table";
+  if (const auto path = parsed.Text("--table")) {
+    table = std::make_shared<const GainTable>(GainTable::Load(*path));
+    subject = "table '" + *path + "'";
+  } else {
+    table = std::make_shared<const GainTable>(lesson::MakeLessonGainTable(lesson::DefaultLessonNodes()));
+  }
+  const NonlinearLoop loop = lesson::LessonNonlinearLoop(table);
+  const ScheduleSpace space = ScheduleSpace::FromParameters(lesson::LessonParameters(search.rate, {0.0, 1.0}), search.rate);
+  const NonlinearFalsifyReport r = FalsifyNonlinear(loop, space, options);
+  if (const auto csv = parsed.Text("--csv")) {
+    CsvTable out;
+    out.header = {"t", "norm_x", "position", "rate"};
+    out.rows = r.states;
+    WriteCsvFile(*csv, out, 15);
+  }
+  if (parsed.Flag("--json")) {
+    using Json = nlohmann::ordered_json;
+    Json j;
+    j["found"] = r.found;
+    j["growth_rate"] = NumberOrNull(r.growth_rate);
+    j["amplitude"] = NumberOrNull(r.amplitude);
+    Json runs = Json::array();
+    for (const NonlinearRun& run : r.runs) {
+      runs.push_back({{"amplitude", run.amplitude}, {"growth_rate", NumberOrNull(run.growth_rate)},
+                      {"diverged", run.diverged}, {"ok", run.ok}});
+    }
+    j["runs"] = runs;
+    const FalsifyReport& lin = r.linearised;
+    Json w = Json::array();
+    for (const Eigen::VectorXd& p : lin.schedule.waypoints) w.push_back(std::vector<double>(p.data(), p.data() + p.size()));
+    j["linearised"] = {{"found", lin.found}, {"growth_rate", NumberOrNull(lin.growth_rate)},
+                       {"period", lin.schedule.period}, {"waypoints", w}, {"dwells", lin.schedule.dwells}};
+    j["trajectory"] = Rows(lin.trajectory);
+    j["horizon"] = lin.horizon;
+    j["rate"] = search.rate;
+    j["seconds"] = r.seconds;
+    j["summary"] = r.summary;
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::cout << "falsify lesson (" << subject << ", |rho'| <= " << search.rate << "): " << r.summary << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int RunFalsify(const Args& args) {
-  const ParsedOptions parsed(args, {"--json"}, {"--rate", "--horizon", "--waypoints", "--starts", "--seed", "--csv", "--table"},
+  const ParsedOptions parsed(args, {"--json"},
+                             {"--rate", "--horizon", "--waypoints", "--starts", "--seed", "--csv", "--table", "--amplitudes"},
                              kUsage);
-  parsed.RequirePositional(1, "FILE");
+  parsed.RequirePositional(1, "FILE or lesson");
   FalsifyOptions options;
   options.rate = parsed.Number("--rate", 0.0, 1e12).value_or(std::numeric_limits<double>::quiet_NaN());
   options.horizon = parsed.Number("--horizon", 0.0, 1e9, true).value_or(0.0);
@@ -57,6 +131,10 @@ int RunFalsify(const Args& args) {
   options.random_starts = static_cast<int>(parsed.Integer("--starts", 0, 10000).value_or(options.random_starts));
   options.seed = static_cast<std::uint64_t>(parsed.Integer("--seed", 0, 1L << 53).value_or(1));
   const std::string file = parsed.positional()[0];
+  if (file == "lesson") return RunFalsifyLesson(parsed, options);
+  if (parsed.Has("--amplitudes")) {
+    throw UsageError{"--amplitudes applies to 'lesson' (a nonlinear loop) only\n" + std::string(kUsage)};
+  }
   const LpvProblem problem = LoadProblemFile(file);
   std::string subject = problem.model.name();
   FalsifyReport r;

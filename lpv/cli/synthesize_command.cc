@@ -85,6 +85,7 @@ int RunSynthesize(const Args& args) {
       throw UsageError{"--evidence applies to problem files (for the lesson: save the table with --table-out and run "
                        "lpv certify on it)\n" + std::string(kUsage)};
     }
+    if (parsed.Has("--polya")) throw UsageError{"--polya applies to polytopic problem files\n" + std::string(kUsage)};
     return RunSynthesizeLesson(parsed);
   }
   if (parsed.Has("--nodes") || parsed.Has("--rate")) {
@@ -96,35 +97,45 @@ int RunSynthesize(const Args& args) {
   const std::string file = parsed.positional()[0];
   const std::string bytes = ReadInputFile(file, "problem file");
   const LpvProblem problem = ParseProblem(bytes, file);
-  if (parsed.Has("--evidence") && problem.model.scheduling() == LpvModel::Scheduling::kSimplex) {
+  const bool polytope = problem.model.scheduling() == LpvModel::Scheduling::kSimplex;
+  if (parsed.Has("--polya") && !polytope) {
+    throw UsageError{"--polya applies to polytopic models (" + file + " is over a parameter box)\n" + std::string(kUsage)};
+  }
+  if (parsed.Has("--evidence") && polytope) {
     ThrowInputError(file, "--evidence", "not implemented for polytopic models (vertex gains have no gain table to package)");
+  }
+  if (parsed.Has("--evidence") && options.l2) {
+    ThrowInputError(file, "--evidence",
+                    "not implemented with --l2 (the package holds a stability certificate; certify the gain with lpv gain)");
   }
   const SynthesisReport r = SynthesizeModel(problem.model, *solver, options);
   if (auto dir = parsed.Text("--evidence")) {
     // The tabulated loop's certificate, re-verifiable by `lpv verify DIR`
     // from the copied model and table alone.
-    if (!r.table) ThrowInputError(*dir, "--evidence", "no table: the synthesis did not produce a controller");
-    EvidenceRequest request;
-    request.command = CommandLine("synthesize", args);
-    request.subject = "file+table";
-    request.files.push_back({"model.json", bytes});
-    request.files.push_back({"table.json", r.table->ToJson()});
-    request.settings = {{"solver", r.closed_loop.solver},
-                        {"synthesis", {{"lyapunov", options.lyapunov.ToString()},
-                                       {"decay", options.decay_rate},
-                                       {"effort_bound", options.effort_bound},
-                                       {"l2", options.l2},
-                                       {"margin", r.margin}}}};
-    request.subject_data = {{"path", file}, {"name", problem.model.name()}};
-    CertifyOptions used = options.certify;
-    used.lyapunov = options.lyapunov;
-    used.decay_rate = options.decay_rate;
-    WriteEvidence(*dir, request, r.closed_loop, used, problem.model.parameters(), r.closed_loop.axes, 0);
+    if (!r.table) {
+      std::cerr << "lpv synthesize: no evidence written to " << *dir << ": the synthesis produced no controller\n";
+    } else {
+      EvidenceRequest request;
+      request.command = CommandLine("synthesize", args);
+      request.subject = "file+table";
+      request.files.push_back({"model.json", bytes});
+      request.files.push_back({"table.json", r.table->ToJson()});
+      request.settings = {{"solver", r.closed_loop.solver},
+                          {"synthesis", {{"lyapunov", options.lyapunov.ToString()},
+                                         {"decay", options.decay_rate},
+                                         {"effort_bound", options.effort_bound},
+                                         {"margin", r.margin}}}};
+      request.subject_data = {{"path", file}, {"name", problem.model.name()}};
+      CertifyOptions used = options.certify;
+      used.lyapunov = options.lyapunov;
+      used.decay_rate = options.decay_rate;
+      WriteEvidence(*dir, request, r.closed_loop, used, problem.model.parameters(), r.closed_loop.axes, 0);
+    }
   }
   if (auto out = parsed.Text("--table-out")) {
     if (!r.table) {
       ThrowInputError(*out, "--table-out",
-                      problem.model.scheduling() == LpvModel::Scheduling::kSimplex
+                      polytope
                           ? "no table: a polytopic model has vertex gains K(alpha) = sum alpha_i K_i, not a rectilinear table"
                           : "no table: the synthesis did not produce a controller");
     }
@@ -135,7 +146,6 @@ int RunSynthesize(const Args& args) {
     Json j;
     j["verdict"] = VerdictName(r.verdict);
     Json K = Json::array();
-    const bool polytope = problem.model.scheduling() == LpvModel::Scheduling::kSimplex;
     for (std::size_t k = 0; k < r.K.size(); ++k) {
       if (polytope) {
         K.push_back({{"vertex", k + 1}, {"alpha", VectorJson(r.nodes[k])}, {"K", MatrixJson(r.K[k])}});

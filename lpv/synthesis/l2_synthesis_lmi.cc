@@ -153,30 +153,36 @@ L2Design SolveL2Design(const MatrixFunction& A, const MatrixFunction& Bu, const 
   design.solver = s1.solver;
   // Its optimum is on the boundary of the set (not strictly feasible, so
   // not verifiable as it stands); it only sets gamma_c, and the design at
-  // gamma_c is verified. Anything but a solved status is judged by Verify.
-  // When it fails, the homogeneous stability problem decides: a bound
-  // exists exactly when some (Y, W) of the class stabilises the samples
-  // (for large gamma the bounded real LMI is the Lyapunov one; scaled
-  // down, the effort bound holds). Its infeasibility certificate is a
-  // strong one, where the min-gamma problem's is only weak (its infimum
-  // is approached as gamma grows without bound).
-  if (s1.status != SolverStatus::kSolved || s1.x.size() != first.problem.num_scalars()) {
+  // gamma_c is verified. Whenever no verified design comes out, the
+  // homogeneous stability problem decides: a strict bounded real
+  // inequality contains the strict Lyapunov one, so when no (Y, W) of the
+  // class stabilises the samples (a verified certificate, strong where the
+  // min-gamma problem's would only be weak: its infimum is approached as
+  // gamma grows without bound), the class certifies no L2 bound. (A loop
+  // whose unstable mode neither w nor z sees has a finite gain that no
+  // Y > 0 certifies.)
+  auto undecided = [&](const std::string& reason) {
     LyapunovLmiOptions feasibility_options = options;
     feasibility_options.form = LyapunovLmiOptions::Form::kFeasibility;
     const StateFeedbackLmi stability =
         BuildStateFeedbackLmi(A, Bu, basis, samples, rate_vertices, feasibility_options, effort_bound);
     const LmiSolution s = solver.Solve(stability.problem, solve);
     ++design.solves;
-    design.lmi_verdict = Verify(stability.problem, s, verdict);
-    if (design.lmi_verdict.verdict == Verdict::kInfeasible) {
+    const VerdictReport v = Verify(stability.problem, s, verdict);
+    if (v.verdict == Verdict::kInfeasible) {
       design.verdict = Verdict::kInfeasible;
-      design.summary = "infeasible: no state feedback of the class stabilises the samples, so none bounds the L2 gain (" +
-                       design.lmi_verdict.summary + ")";
+      design.lmi_verdict = v;
+      design.summary = "infeasible: no state feedback of the class makes the loop stable at the samples with a "
+                       "Lyapunov certificate Y > 0, so the class certifies no L2 bound (" + v.summary + ")";
     } else {
-      design.summary = "unknown: the min-gamma problem was not solved (" + s1.raw_status + "; stability problem: " +
-                       design.lmi_verdict.summary + ")";
+      design.verdict = Verdict::kUnknown;
+      design.summary = "unknown: " + reason + " (stability problem: " + v.summary + ")";
     }
     return design;
+  };
+  if (s1.status != SolverStatus::kSolved || s1.x.size() != first.problem.num_scalars()) {
+    design.lmi_verdict = Verify(first.problem, s1, verdict);
+    return undecided("the min-gamma problem was not solved (" + s1.raw_status + ")");
   }
   // The larger of the point's gamma and the solver's dual bound: the point
   // may violate the LMIs by the solver's tolerance, and the optimum of an
@@ -195,8 +201,7 @@ L2Design SolveL2Design(const MatrixFunction& A, const MatrixFunction& Bu, const 
     y_max = std::max(y_max, SmallestSymmetricEigenvalue(Y).largest);
   }
   if (!(design.gamma_lmi >= 0.0) || !std::isfinite(design.gamma_lmi) || !std::isfinite(y_max)) {
-    design.summary = "unknown: the min-gamma problem returned gamma " + FormatNumber(design.gamma_lmi);
-    return design;
+    return undecided("the min-gamma problem returned gamma " + FormatNumber(design.gamma_lmi));
   }
   design.gamma_design = design.gamma_lmi * (1.0 + slack) + 1e-12;
   const L2SynthesisLmi second = BuildL2SynthesisLmi(A, Bu, channel, basis, samples, rate_vertices, options,
@@ -206,16 +211,14 @@ L2Design SolveL2Design(const MatrixFunction& A, const MatrixFunction& Bu, const 
   const double t_star =
       s2.x.size() == second.problem.num_scalars() ? s2.x(second.problem.variable(second.t).offset) : std::nan("");
   if (!(t_star > 0.0)) {
-    design.summary = "unknown: no strictly feasible design at gamma " + FormatNumber(design.gamma_design) +
-                     " (margin " + FormatNumber(t_star) + ")";
-    return design;
+    return undecided("no strictly feasible design at gamma " + FormatNumber(design.gamma_design) + " (margin " +
+                     FormatNumber(t_star) + ")");
   }
   s2.x(second.problem.variable(second.t).offset) = 0.5 * t_star;
   design.lmi_verdict = Verify(second.problem, s2, verdict);
   if (design.lmi_verdict.verdict != Verdict::kFeasible) {
-    design.summary = "unknown: the design at gamma " + FormatNumber(design.gamma_design) + " was not verified (" +
-                     design.lmi_verdict.summary + ")";
-    return design;
+    return undecided("the design at gamma " + FormatNumber(design.gamma_design) + " was not verified (" +
+                     design.lmi_verdict.summary + ")");
   }
   design.verdict = Verdict::kFeasible;
   design.margin = t_star;
@@ -223,7 +226,7 @@ L2Design SolveL2Design(const MatrixFunction& A, const MatrixFunction& Bu, const 
   for (VariableId v : second.W) design.W.push_back(second.problem.VariableValue(v, s2.x));
   std::ostringstream out;
   out << "min gamma at the samples " << FormatNumber(design.gamma_lmi) << " (" << s1.raw_status << "); design at gamma "
-      << FormatNumber(design.gamma_design) << " verified with margin " << FormatNumber(t_star);
+      << FormatNumber(design.gamma_design) << ", margin t* " << FormatNumber(t_star) << " (verified at t*/2)";
   design.summary = out.str();
   return design;
 }

@@ -82,13 +82,18 @@ L2SynthesisLmi BuildL2SynthesisLmi(const MatrixFunction& A, const MatrixFunction
 /// The two-step L2 design of SolveL2Design.
 struct L2Design {
   /// kFeasible: Y, W verified (margin form at gamma_design, at t*/2);
-  /// kInfeasible: no controller of the class stabilises the samples (a
-  /// verified certificate of the stability problem), so none gives a
-  /// finite bound; kUnknown otherwise.
+  /// kInfeasible: no (Y, W) of the class makes the loop stable at the
+  /// samples with a Lyapunov certificate Y > 0 (a verified certificate of
+  /// the stability problem), so the class certifies no finite bound (a mode
+  /// that neither w nor z sees may still be unstable with a finite gain);
+  /// kUnknown otherwise.
   Verdict verdict = Verdict::kUnknown;
   VerdictReport lmi_verdict;  ///< of the last problem solved
-  /// min gamma at the samples: the larger of the solver's point's gamma and
-  /// its dual bound (the point may violate the LMIs by the solver's tolerance).
+  /// min gamma at the samples, an estimate: the larger of the solver's
+  /// point's gamma and its dual bound (the point may violate the LMIs by the
+  /// solver's tolerance; the dual bound is not verified, so the estimate may
+  /// be high). Only gamma_c is derived from it, and the design at gamma_c is
+  /// verified; the certified bound is the tabulated loop's analysis.
   double gamma_lmi = std::numeric_limits<double>::quiet_NaN();
   double gamma_design = std::numeric_limits<double>::quiet_NaN();  ///< gamma_c of the design
   double margin = 0.0;  ///< t* of the margin form
@@ -98,13 +103,13 @@ struct L2Design {
   std::string summary;  ///< one line on what was solved and decided
 };
 
-/// Solves kMinGamma (when that is not solved, the homogeneous stability
-/// problem of state_feedback_lmi.h decides infeasibility: no stabilising
-/// (Y, W) of the class means no finite bound), then kMargin at
+/// Solves kMinGamma, then kMargin at
 /// gamma_c = gamma_lmi (1 + slack) + 1e-12
 /// with y_cap = 100 times the largest eigenvalue of Y(rho_s) at the first
 /// optimum (at least 1e-9), and verifies the margin form's point with t set
-/// to t*/2 (lpv/lmi/verdict.h). Arguments as BuildL2SynthesisLmi; slack > 0.
+/// to t*/2 (lpv/lmi/verdict.h); whenever that gives no verified design, the
+/// homogeneous stability problem of state_feedback_lmi.h decides between
+/// kInfeasible and kUnknown. Arguments as BuildL2SynthesisLmi; slack > 0.
 /// Throws what BuildL2SynthesisLmi throws, and InputError for slack <= 0.
 L2Design SolveL2Design(const MatrixFunction& A, const MatrixFunction& Bu, const L2Channel& channel,
                        const LyapunovBasis& basis, const std::vector<Eigen::VectorXd>& samples,

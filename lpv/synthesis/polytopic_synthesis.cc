@@ -158,6 +158,14 @@ SynthesisReport SynthesizePolytope(const LpvModel& model, LmiSolver& solver, con
     report.nodes.push_back(e);
   }
   const bool constant_b = model.bu().form() != ParameterMatrix::Form::kPolytopic;
+  // The coefficient count C(N + 1 + d, N - 1) of the relaxation.
+  double coefficients = 1.0;
+  for (std::size_t k = 1; k < N; ++k) coefficients = coefficients * static_cast<double>(2 + options.polya_order + k) / k;
+  if (!constant_b && coefficients > 20000.0) {
+    ThrowInputError(kSource, "polya_order",
+                    "the relaxation would have " + FormatNumber(coefficients) + " coefficient LMIs (at most 20000)",
+                    std::to_string(options.polya_order));
+  }
   // With a constant Bu the condition is affine in alpha: order 0 is exact.
   const int polya = constant_b ? 0 : options.polya_order;
   report.basis = HomogeneousBasis(N, 0);
@@ -295,7 +303,8 @@ SynthesisReport SynthesizePolytope(const LpvModel& model, LmiSolver& solver, con
   }
   std::ostringstream out;
   out << VerdictName(report.verdict) << ": K at " << N << " vertices (constant Y, W(alpha) = sum alpha_i W_i, "
-      << (constant_b ? "constant Bu" : "Polya order " + std::to_string(polya)) << "; "
+      << (constant_b ? std::string("constant Bu: order 0 is exact, --polya not used")
+                     : "Polya order " + std::to_string(polya)) << "; "
       << (report.effort_bound_met ? "LMI margin " + FormatNumber(report.margin) + " with ||K_i|| <= " +
                                         FormatNumber(options.effort_bound)
                                   : std::string("feasibility-form design without effort bound"))

@@ -178,7 +178,14 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
                            const SignalList& states, const SignalList& inputs, const std::string& name,
                            LmiSolver& solver, const SynthesisOptions& options, const L2Channel* channel) {
   options.Check();
-  if (options.l2 && channel == nullptr) ThrowInputError(kSource, "channel", "an L2 design needs the channel w -> z");
+  if (options.l2) {
+    if (channel == nullptr || !channel->B || !channel->C || !channel->D || !channel->Du) {
+      ThrowInputError(kSource, "channel", "an L2 design needs the channel w -> z (B, C, D, Du)");
+    }
+    for (const MatrixFunctionPtr& f : {channel->B, channel->C, channel->D, channel->Du}) {
+      if (f->dims() != parameters.size()) ThrowInputError(kSource, "channel", "B, C, D, Du must be functions of the parameters");
+    }
+  }
   const std::size_t d = parameters.size();
   if (A->dims() != d || Bu->dims() != d || A->rows() != A->cols() || Bu->rows() != A->rows()) {
     ThrowInputError(kSource, "A, Bu", "need A n x n and Bu n x m over the parameters");
@@ -256,6 +263,7 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
     if (!(y_min > 0.0) || !Y.allFinite() || !W.allFinite()) {
       ++report.dense.points;
       report.dense.worst_margin = -std::numeric_limits<double>::infinity();
+      if (options.l2) report.l2.dense_margin = -std::numeric_limits<double>::infinity();
       report.dense.worst_point = rho;
       continue;
     }

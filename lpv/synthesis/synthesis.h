@@ -126,7 +126,8 @@ struct L2SynthesisCheck {
 
 struct SynthesisReport {
   /// Of the tabulated loop's certification (feasible: certified over the
-  /// whole set); infeasible when the synthesis LMI is proven infeasible.
+  /// whole set; with l2 also its L2 gain); infeasible when the synthesis LMI
+  /// is proven infeasible, or the tabulated loop's certificate class is.
   Verdict verdict = Verdict::kUnknown;
   VerdictReport lmi_verdict;  ///< the synthesis LMI's (margin or feasibility form)
   /// t* of the margin form: the smallest margin over the stability LMI and

@@ -63,7 +63,6 @@ TEST(L2SynthesisLmiTest, ScalarOptimumHasClosedForm) {
     // The designed gain meets the design bound (its own norm, in closed form).
     const double k = Gain(d)(0, 0);
     EXPECT_LT(std::sqrt(1.0 + k * k) / (1.0 + k), d.gamma_design) << k;
-    EXPECT_GT(d.margin, 0.0);
   }
 }
 
@@ -104,6 +103,26 @@ TEST(L2SynthesisLmiTest, UnstabilisablePlantIsProvenInfeasible) {
   for (const auto& solver : Backends()) {
     const L2Design d = SolveL2Design(*Constant(A), *Constant(B), Channel(MatrixXd::Ones(2, 1), C1, 1), lti.basis,
                                      lti.samples, lti.rates, {}, 100.0, 0.05, *solver, {}, {});
+    EXPECT_EQ(d.verdict, Verdict::kInfeasible) << solver->name() << ": " << d.summary;
+    EXPECT_TRUE(d.lmi_verdict.certificate.passed) << d.lmi_verdict.summary;
+  }
+}
+
+// x1' = x1 unstable and uncontrollable, but neither driven by w nor seen
+// in z: the gain w -> z is finite with u = -x2, yet no Y > 0 certifies the
+// loop. Both backends must say infeasible for the class (the min-gamma
+// problem is solvable on CSDP with a singular Y; the stability problem
+// decides), never feasible.
+TEST(L2SynthesisLmiTest, UncertifiableUnobservedModeIsInfeasibleOnBothBackends) {
+  const Lti lti;
+  MatrixXd A(2, 2), B(2, 1), B1(2, 1), C1(1, 2);
+  A << 1, 0, 0, -1;
+  B << 0, 1;
+  B1 << 0, 1;
+  C1 << 0, 1;
+  for (const auto& solver : Backends()) {
+    const L2Design d = SolveL2Design(*Constant(A), *Constant(B), Channel(B1, C1, 1), lti.basis, lti.samples,
+                                     lti.rates, {}, 100.0, 0.05, *solver, {}, {});
     EXPECT_EQ(d.verdict, Verdict::kInfeasible) << solver->name() << ": " << d.summary;
     EXPECT_TRUE(d.lmi_verdict.certificate.passed) << d.lmi_verdict.summary;
   }

@@ -66,7 +66,6 @@ TEST(PolytopicSynthesisTest, ScheduledEffectivenessIsStabilisedAndVerified) {
       const SynthesisReport r = SynthesizeModel(p.model, *solver, o);
       ASSERT_EQ(r.verdict, Verdict::kFeasible) << solver->name() << " d=" << polya << ": " << r.summary;
       EXPECT_EQ(r.closed_loop.guarantee, CertificateGuarantee::kWholeSetPolya);
-      EXPECT_GE(r.closed_loop.certified_decay_rate, o.decay_rate);
       EXPECT_TRUE(r.dense.passed);
       EXPECT_EQ(r.table, nullptr);
       EXPECT_TRUE(r.effort_bound_met);

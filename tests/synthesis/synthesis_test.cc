@@ -148,6 +148,7 @@ TEST(SynthesisTest, EvidencePackageOfTheSynthesisedTableVerifies) {
                                     " --evidence " + dir + "3")
                 .status,
             2);
+  EXPECT_EQ(std::system(("rm -rf " + dir + " " + dir + "2 " + dir + "3").c_str()), 0);
 }
 
 // problems/synthesis/scheduled_oscillator_l2.json: rate-bounded (|rho'| <=
@@ -216,6 +217,13 @@ TEST(SynthesisTest, CommandDesignsForTheL2Gain) {
   EXPECT_NE(no_channel.err.find("B and C"), std::string::npos) << no_channel.err;
   EXPECT_EQ(testing_support::RunLpv("synthesize " + model + " --l2 --damping 0.5").status, 2);
   EXPECT_EQ(testing_support::RunLpv("synthesize lesson --l2").status, 2);
+  // Not implemented, so refused rather than ignored: an L2 evidence
+  // package, and a Polya order for a box model or the lesson.
+  EXPECT_EQ(testing_support::RunLpv("synthesize " + model + " --l2 --evidence " +
+                                    testing_support::ScratchPath("l2_evidence")).status,
+            2);
+  EXPECT_EQ(testing_support::RunLpv("synthesize " + model + " --polya 1").status, 2);
+  EXPECT_EQ(testing_support::RunLpv("synthesize lesson --polya 1").status, 2);
 }
 
 TEST(SynthesisTest, PoleRegionHoldsAtTheNodesByEigenvalues) {
