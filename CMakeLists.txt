@@ -10,6 +10,15 @@ option(LPV_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" OFF)
 option(LPV_WERROR "Treat compiler warnings as errors" OFF)
 option(LPV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BUILD_SHARED_LIBS "Build lpv as a shared library" ON)
+# -march=native: the Ipopt backend's dense kernels (Hessian rank updates,
+# whitening) then use the machine's vector units; measured 1.4-2.1x faster
+# on the LMI benchmark's n = 12..16 cases (solvers/ipopt/NOTES.md). Off by
+# default because the binaries then only run on CPUs like the build machine.
+option(LPV_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+
+if(LPV_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
