@@ -18,7 +18,10 @@
 //
 // --json prints "verdict" (of the tabulated loop's certification), "K"
 // ([{"rho": [...], "K": [[...]]}] per node; for a polytope [{"vertex": i,
-// "alpha": [...], "K": [[...]]}] per vertex), "margin" (the synthesis LMI's
+// "alpha": [...], "K": [[...]]}] per vertex), "gain_function" (box models:
+// {"Y": {...}, "W": {...}}, each {"basis", "offset", "scale", "P": [M_k]} as
+// a certificate's, Y(rho) = sum_k phi_k(rho) M_k, likewise W, and K(rho) =
+// W(rho) Y(rho)^-1), "margin" (the synthesis LMI's
 // t*), "lmi_check", "dense_check" {"passed", "points", "worst_abscissa",
 // "worst_margin", "worst_damping", "largest_frequency"}, "region" (with --damping or --max-frequency: "passed",
 // "node_worst_damping", "node_largest_frequency", "table_worst_damping",
@@ -155,6 +158,11 @@ int RunSynthesize(const Args& args) {
     }
     j["K"] = K;
     j["margin"] = r.margin;
+    if (!polytope && !r.Y.empty()) {
+      // K(rho) = W(rho) Y(rho)^-1 between the nodes as the synthesis
+      // designed it (the table interpolates K itself).
+      j["gain_function"] = {{"Y", CertificateJson(r.basis, r.Y)}, {"W", CertificateJson(r.basis, r.W)}};
+    }
     j["lmi_check"] = r.lmi_verdict.summary;
     j["dense_check"] = {{"passed", r.dense.passed}, {"points", r.dense.points}, {"worst_abscissa", r.dense.worst_abscissa},
                         {"worst_margin", NumberOrNull(r.dense.worst_margin)}, {"worst_damping", r.dense.worst_damping},

@@ -11,6 +11,7 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <complex>
 #include <cstdlib>
 #include <memory>
@@ -117,6 +118,34 @@ TEST(SynthesisTest, CommandWritesATableThatCertifies) {
   EXPECT_GT(j["margin"].get<double>(), 0.0);
   EXPECT_EQ(j["K"].size(), 15u);
   EXPECT_TRUE(j["dense_check"]["passed"].get<bool>());
+  // The gain as a function: W(rho) Y(rho)^-1 from the printed coefficients
+  // equals the printed K at every node (affine basis: phi = (1, theta_1,
+  // theta_2), theta = (rho - offset) / scale). 1e-9 relative: the JSON
+  // numbers are printed to full precision.
+  const nlohmann::json& Yj = j["gain_function"]["Y"];
+  const nlohmann::json& Wj = j["gain_function"]["W"];
+  auto matrix = [](const nlohmann::json& m) {
+    Eigen::MatrixXd M(m.size(), m[0].size());
+    for (std::size_t row = 0; row < m.size(); ++row) {
+      for (std::size_t col = 0; col < m[0].size(); ++col) M(row, col) = m[row][col].get<double>();
+    }
+    return M;
+  };
+  for (const nlohmann::json& node : j["K"]) {
+    Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(matrix(Yj["P"][0]).rows(), matrix(Yj["P"][0]).cols());
+    Eigen::MatrixXd W = Eigen::MatrixXd::Zero(matrix(Wj["P"][0]).rows(), matrix(Wj["P"][0]).cols());
+    for (std::size_t k = 0; k < Yj["basis"].size(); ++k) {
+      double phi = 1.0;
+      for (std::size_t d = 0; d < Yj["basis"][k].size(); ++d) {
+        const double theta = (node["rho"][d].get<double>() - Yj["offset"][d].get<double>()) / Yj["scale"][d].get<double>();
+        phi *= std::pow(theta, Yj["basis"][k][d].get<int>());
+      }
+      Y += phi * matrix(Yj["P"][k]);
+      W += phi * matrix(Wj["P"][k]);
+    }
+    const Eigen::MatrixXd K = W * Y.inverse(), printed = matrix(node["K"]);
+    EXPECT_LE((K - printed).norm(), 1e-9 * printed.norm()) << node["rho"];
+  }
   // The table, reloaded, certifies through `lpv certify --table` as well.
   const auto c = testing_support::RunLpv("certify " + model + " --table " + table + " --lyapunov affine --json");
   ASSERT_EQ(c.status, 0) << c.err;
