@@ -186,7 +186,9 @@ double MostCentredMu(const ScaledStage& stage, double fallback) {
   const StageSetup& s = stage.setup();
   Eigen::VectorXd b = Eigen::VectorXd::Zero(s.n);
   for (const ipopt_internal::StageBlock& blk : s.blocks) {
-    for (Eigen::Index i = 0; i < blk.m; ++i) b -= blk.Q.row(i * blk.m + i).transpose();
+    for (Eigen::Index i = 0; i < blk.m; ++i) {
+      b -= blk.Q.row(ipopt_internal::SvecDiagonal(i, blk.m)).transpose();
+    }
   }
   if (s.Qs.rows() > 0) b -= s.Qs.colwise().sum().transpose();
   const double cb = s.cost.dot(b);
@@ -318,7 +320,7 @@ PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu
     const Eigen::VectorXd w0 =
         mu_prev > 0.0 ? Predict(stage, mu_prev, &mu) : Eigen::VectorXd::Zero(nu);
     stage.ScaleCost(1.0 / mu);
-    StageSetup setup = stage.setup();
+    StageSetup& setup = stage.mutable_setup();
     setup.w_start = w0;
     setup.decrement_stop = kDecrementStop;
     setup.deadline = ctx.deadline;
@@ -330,7 +332,7 @@ PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu
       setup.t_offset = end.point.u(nu - 1);
       setup.stop_t = stop_t;
     }
-    Ipopt::SmartPtr<StageNlp> nlp = new StageNlp(std::move(setup));
+    Ipopt::SmartPtr<StageNlp> nlp = new StageNlp(setup);
     int iterations = 0;
     const int app_status = OptimizeTnlp(Ipopt::SmartPtr<Ipopt::TNLP>(nlp), kCenteringTolerance,
                                         ctx, &iterations, stage_cap);

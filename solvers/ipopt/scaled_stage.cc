@@ -30,7 +30,7 @@ bool ScaledStage::Build(const PathShape& shape, const BarrierPoint& base) {
     Ci_[bi] = Eigen::MatrixXd::Identity(G.rows(), G.cols());
     C_[bi].triangularView<Eigen::Lower>().solveInPlace(Ci_[bi]);
     if (!Ci_[bi].allFinite()) return false;
-    rows += G.rows() * G.rows();
+    rows += SvecSize(G.rows());
   }
   if (box) {
     slack_lo_ = shape.box - base.u.head(nv).array();
@@ -40,7 +40,7 @@ bool ScaledStage::Build(const PathShape& shape, const BarrierPoint& base) {
   }
   if (rows < nu) return false;
 
-  // V: vec(C^{-1} G_i C^{-T}) per block and column; the box rows -1/(box - z)
+  // V: svec(C^{-1} G_i C^{-T}) per block and column; the box rows -1/(box - z)
   // and 1/(box + z).
   Eigen::MatrixXd V = Eigen::MatrixXd::Zero(rows, nu);
   Eigen::Index r0 = 0;
@@ -52,13 +52,13 @@ bool ScaledStage::Build(const PathShape& shape, const BarrierPoint& base) {
       const int c = col_of_var[static_cast<std::size_t>(rb.vars[t])];
       if (c < 0) continue;
       const Eigen::MatrixXd W = Ci * (rb.terms[t] * Ci.transpose());
-      V.block(r0, c, m * m, 1) = Eigen::Map<const Eigen::VectorXd>(W.data(), m * m);
+      SvecInto(W, V.col(c).data() + r0);
     }
     if (shape.with_t) {
       const Eigen::MatrixXd W = -(Ci * Ci.transpose());
-      V.block(r0, nu - 1, m * m, 1) = Eigen::Map<const Eigen::VectorXd>(W.data(), m * m);
+      SvecInto(W, V.col(nu - 1).data() + r0);
     }
-    r0 += m * m;
+    r0 += SvecSize(m);
   }
   if (box) {
     for (Eigen::Index i = 0; i < nv; ++i) {
@@ -76,7 +76,7 @@ bool ScaledStage::Build(const PathShape& shape, const BarrierPoint& base) {
   }
   const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(rows, nu);
 
-  // The stage problem: Ghat_b(w) = I + mat(Q_b w), box blocks 1 + Q_s w.
+  // The stage problem: Ghat_b(w) = I + smat(Q_b w), box blocks 1 + Q_s w.
   setup_ = StageSetup();
   setup_.n = nu;
   r0 = 0;
@@ -84,27 +84,21 @@ bool ScaledStage::Build(const PathShape& shape, const BarrierPoint& base) {
     const Eigen::Index m = Ci_[bi].rows();
     StageBlock blk;
     blk.m = m;
-    blk.Q = Q.middleRows(r0, m * m);
-    // Symmetrise each column's matrix (Q's are symmetric to roundoff).
-    for (Eigen::Index j = 0; j < nu; ++j) {
-      Eigen::Map<Eigen::MatrixXd> Qj(blk.Q.col(j).data(), m, m);
-      const Eigen::MatrixXd S = 0.5 * (Qj + Qj.transpose());
-      Qj = S;
-    }
+    blk.Q = Q.middleRows(r0, SvecSize(m));
     setup_.blocks.push_back(std::move(blk));
-    r0 += m * m;
+    r0 += SvecSize(m);
   }
   if (box) setup_.Qs = Q.middleRows(r0, 2 * nv);
   // Cost R^{-T} c: as Q' y from dual-feasible multipliers when there are
-  // some (c = V' y with y = [vec(C' Z C); s u]), directly otherwise.
+  // some (c = V' y with y = [svec(C' Z C); s u]), directly otherwise.
   if (base.Z.size() == nb && (!box || base.box_lower.size() == nv)) {
     Eigen::VectorXd y(rows);
     r0 = 0;
     for (std::size_t bi = 0; bi < nb; ++bi) {
       const Eigen::Index m = Ci_[bi].rows();
       const Eigen::MatrixXd Zw = C_[bi].transpose() * base.Z[bi] * C_[bi];
-      y.segment(r0, m * m) = Eigen::Map<const Eigen::VectorXd>(Zw.data(), m * m);
-      r0 += m * m;
+      SvecInto(Zw, y.data() + r0);
+      r0 += SvecSize(m);
     }
     if (box) {
       for (Eigen::Index i = 0; i < nv; ++i) {
@@ -133,7 +127,7 @@ Eigen::VectorXd ScaledStage::Step(const Eigen::VectorXd& w) const {
 }
 
 double ScaledStage::MaxStep(const Eigen::VectorXd& d) const {
-  double worst = 0.0;  // max over blocks of -lambda_min(mat(Q_b d))
+  double worst = 0.0;  // max over blocks of -lambda_min(smat(Q_b d))
   for (const StageBlock& blk : setup_.blocks) {
     const Eigen::MatrixXd D = SymmetricOf(blk.Q * d, blk.m);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(D, Eigen::EigenvaluesOnly);

@@ -1,12 +1,12 @@
 // One barrier stage in coordinates whitened at the stage's base point.
 //
 // The barrier Hessian H = mu V'V (V the stacked whitened coefficients
-// vec(C_b^{-1} G_bi C_b^{-T}) of every block and of the phase-1 box) has
+// svec(C_b^{-1} G_bi C_b^{-T}) of every block and of the phase-1 box) has
 // condition cond(G)^2: near an optimum with singular blocks it is beyond
 // double precision below mu ~ 1e-8 at n = 16, and Ipopt's Newton steps (an
 // LDL' of H) lose every digit. A stage therefore works in coordinates w with
 // u = u_k + R^{-1} w, V = Q R (thin QR): the blocks become
-//   Ghat_b(w) = I + sum_j w_j Q_bj,  G_b = C_b Ghat_b C_b',
+//   Ghat_b(w) = I + sum_j w_j smat(Q_bj),  G_b = C_b Ghat_b C_b',
 // whose barrier Hessian at w = 0 is I, and whose data Q_bj are computed from the
 // orthonormal Q, not by combining the original coefficients with the
 // ill-conditioned R^{-1}. The cost in w is R^{-T} c, computed as Q' y from
@@ -58,13 +58,15 @@ class ScaledStage {
   /// The stage problem in w: the path's blocks, then the box's two scalar
   /// blocks per scalar (box - z_i, box + z_i, each scaled to 1 at the base).
   const StageSetup& setup() const { return setup_; }
+  /// The same, for setting the stage's start, stops and deadline in place.
+  StageSetup& mutable_setup() { return setup_; }
   /// Multiplies the stage cost by `factor` (the path solves c'w / mu - log
   /// det: Hessian I at w = 0 and gradients of the size of the Newton
   /// decrement, whatever mu, so that Ipopt's absolute tolerances mean the
   /// same at every stage).
   void ScaleCost(double factor) { setup_.cost *= factor; }
   /// Largest a (up to 1e300) with every stage block positive definite at
-  /// w = a d: 1 / max(0, -lambda_min(mat(Q_b d))) over the blocks.
+  /// w = a d: 1 / max(0, -lambda_min(smat(Q_b d))) over the blocks.
   double MaxStep(const Eigen::VectorXd& d) const;
   /// Change of the columns for a stage point w: R^{-1} w.
   Eigen::VectorXd Step(const Eigen::VectorXd& w) const;

@@ -4,16 +4,43 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 namespace lpv::ipopt_internal {
 
+namespace {
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr double kInvSqrt2 = 0.7071067811865476;
+
+/// Writes smat(v) into the m x m matrix at out (column-major, leading dimension ld).
+void SmatInto(const double* v, Eigen::Index m, double* out, Eigen::Index ld) {
+  Eigen::Index k = 0;
+  for (Eigen::Index j = 0; j < m; ++j) {
+    out[j * ld + j] = v[k++];
+    for (Eigen::Index i = j + 1; i < m; ++i) {
+      const double x = kInvSqrt2 * v[k++];
+      out[j * ld + i] = x;
+      out[i * ld + j] = x;
+    }
+  }
+}
+}  // namespace
+
 Eigen::MatrixXd SymmetricOf(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index m) {
-  const Eigen::Map<const Eigen::MatrixXd> M(v.data(), m, m);
-  return 0.5 * (M + M.transpose());
+  Eigen::MatrixXd S(m, m);
+  SmatInto(v.data(), m, S.data(), m);
+  return S;
 }
 
-StageNlp::StageNlp(StageSetup setup) : s_(std::move(setup)) {
+void SvecInto(const Eigen::Ref<const Eigen::MatrixXd>& S, double* out) {
+  const Eigen::Index m = S.rows();
+  Eigen::Index k = 0;
+  for (Eigen::Index j = 0; j < m; ++j) {
+    out[k++] = S(j, j);
+    for (Eigen::Index i = j + 1; i < m; ++i) out[k++] = kInvSqrt2 * (S(i, j) + S(j, i));
+  }
+}
+
+StageNlp::StageNlp(const StageSetup& setup) : s_(setup) {
   L_.resize(s_.blocks.size());
   V_.resize(s_.blocks.size());
 }
@@ -55,15 +82,22 @@ void StageNlp::Whiten() {
   for (std::size_t b = 0; b < s_.blocks.size(); ++b) {
     const StageBlock& blk = s_.blocks[b];
     const Eigen::Index m = blk.m;
+    const Eigen::Index n = s_.n;
     // [Q_1 ... Q_n] as m x (m n); Y = L^{-1} [Q_j]; W_j = L^{-1} Y_j'.
-    Eigen::MatrixXd Y = Eigen::Map<const Eigen::MatrixXd>(blk.Q.data(), m, m * s_.n);
-    L_[b].triangularView<Eigen::Lower>().solveInPlace(Y);
-    Eigen::MatrixXd& W = V_[b];
-    W.resize(m, m * s_.n);
-    for (Eigen::Index j = 0; j < s_.n; ++j) {
-      W.middleCols(j * m, m) = Y.middleCols(j * m, m).transpose();
+    full_.resize(m, m * n);
+    for (Eigen::Index j = 0; j < n; ++j) SmatInto(blk.Q.col(j).data(), m, full_.data() + j * m * m, m);
+    L_[b].triangularView<Eigen::Lower>().solveInPlace(full_);
+    half_.resize(m, m * n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      half_.middleCols(j * m, m) = full_.middleCols(j * m, m).transpose();
     }
-    L_[b].triangularView<Eigen::Lower>().solveInPlace(W);
+    L_[b].triangularView<Eigen::Lower>().solveInPlace(half_);
+    Eigen::MatrixXd& V = V_[b];
+    V.resize(SvecSize(m), n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      // W_j is symmetric up to roundoff: svec of its symmetric part.
+      SvecInto(half_.middleCols(j * m, m), V.col(j).data());
+    }
   }
   whitened_ = true;
 }
@@ -72,9 +106,9 @@ void StageNlp::Gradient(Eigen::VectorXd* g) const {
   *g = s_.cost;
   for (std::size_t b = 0; b < s_.blocks.size(); ++b) {
     const Eigen::Index m = s_.blocks[b].m;
-    const Eigen::Map<const Eigen::MatrixXd> V(V_[b].data(), m * m, s_.n);
+    const Eigen::MatrixXd& V = V_[b];
     // d(-log det)/dw_j = -tr W_j.
-    for (Eigen::Index i = 0; i < m; ++i) *g -= V.row(i * m + i).transpose();
+    for (Eigen::Index i = 0; i < m; ++i) *g -= V.row(SvecDiagonal(i, m)).transpose();
   }
   if (s_.Qs.rows() > 0) *g -= s_.Qs.transpose() * slack_.cwiseInverse();
 }
@@ -82,9 +116,7 @@ void StageNlp::Gradient(Eigen::VectorXd* g) const {
 void StageNlp::Hessian(Eigen::MatrixXd* H) const {
   H->setZero(s_.n, s_.n);
   for (std::size_t b = 0; b < s_.blocks.size(); ++b) {
-    const Eigen::Index m = s_.blocks[b].m;
-    const Eigen::Map<const Eigen::MatrixXd> V(V_[b].data(), m * m, s_.n);
-    H->selfadjointView<Eigen::Lower>().rankUpdate(V.transpose());
+    H->selfadjointView<Eigen::Lower>().rankUpdate(V_[b].transpose());
   }
   if (s_.Qs.rows() > 0) {
     const Eigen::MatrixXd S = slack_.cwiseInverse().asDiagonal() * s_.Qs;
@@ -197,15 +229,18 @@ void StageNlp::finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt:
   if (s_.t_direction.size() == s_.n && best_t_ >= s_.stop_t) result_.early_stop = true;
   const Ipopt::Number* xs = x;
   if (result_.early_stop && best_x_.size() == s_.n) xs = best_x_.data();
-  if (!Factor(xs, true)) return;  // the iterates are inside; x is one of them
+  // Usually xs is the last factored point (the centring stop's): its
+  // factors and Hessian are reused.
+  const bool same = factored_ && factor_ok_ && x_.size() == s_.n &&
+                    std::equal(xs, xs + s_.n, x_.data());
+  if (!Factor(xs, !same)) return;  // the iterates are inside; x is one of them
   result_.have_final = true;
   result_.w = x_;
   result_.t = s_.t_direction.size() == s_.n ? s_.t_offset + s_.t_direction.dot(x_) : 0.0;
   Whiten();
   Eigen::VectorXd g;
   Gradient(&g);
-  Eigen::MatrixXd H;
-  Hessian(&H);
+  const Eigen::MatrixXd& H = CurrentHessian();
   Eigen::VectorXd step;
   const bool have_step = Step(H, g, &step);
   if (have_step) result_.decrement = std::sqrt(std::max(0.0, -g.dot(step)));

@@ -1,9 +1,13 @@
 // The Ipopt NLP of one barrier stage in scaled coordinates (scaled_stage.h):
 //
-//   min_w  c'w - sum_b log det(I + mat(Q_b w)) - sum_i log(1 + (Q_s w)_i),
+//   min_w  c'w - sum_b log det(I + smat(Q_b w)) - sum_i log(1 + (Q_s w)_i),
 //
-// unconstrained, with dense blocks (Q_b is m_b^2 x n: column j is vec of the
-// symmetric coefficient of w_j) and scalar blocks (the rows of Q_s). The
+// unconstrained, with dense blocks (Q_b is m_b (m_b + 1) / 2 x n: column j is
+// svec of the symmetric coefficient of w_j) and scalar blocks (the rows of
+// Q_s). svec stacks the lower triangle column by column with the off-diagonal
+// entries times sqrt(2), so that svec(A)'svec(B) = <A, B>: the Hessian's rank
+// updates and the stage's QR work on m (m + 1) / 2 rows per block instead of
+// m^2 (measured: see NOTES.md). The
 // cost already carries 1/mu, so the Hessian is I at w = 0 and the gradient
 // is of the size of the Newton decrement. All derivatives are exact and
 // computed with dense level-3 kernels: for a block with Cholesky factor L,
@@ -23,12 +27,20 @@
 
 namespace lpv::ipopt_internal {
 
-/// mat(v) for v of length m^2 (column-major), symmetrised.
+/// m (m + 1) / 2, the length of svec of an m x m symmetric matrix.
+inline Eigen::Index SvecSize(Eigen::Index m) { return m * (m + 1) / 2; }
+/// The position of the diagonal entry (j, j) in svec.
+inline Eigen::Index SvecDiagonal(Eigen::Index j, Eigen::Index m) {
+  return j * m - j * (j - 1) / 2;
+}
+/// smat(v): the symmetric m x m matrix of v (length SvecSize(m)).
 Eigen::MatrixXd SymmetricOf(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index m);
+/// svec of the symmetric part of S (m x m) into out (length SvecSize(m)).
+void SvecInto(const Eigen::Ref<const Eigen::MatrixXd>& S, double* out);
 
 struct StageBlock {
   Eigen::Index m = 0;
-  Eigen::MatrixXd Q;  ///< m^2 x n
+  Eigen::MatrixXd Q;  ///< SvecSize(m) x n
 };
 
 struct StageSetup {
@@ -75,7 +87,10 @@ struct StageResult {
 
 class StageNlp : public Ipopt::TNLP {
  public:
-  explicit StageNlp(StageSetup setup);
+  /// Holds `setup` by reference (it must outlive the NLP): a stage's data
+  /// are Sum_b SvecSize(m_b) x n doubles, and copying them per stage showed
+  /// as page faults and memmove in perf.
+  explicit StageNlp(const StageSetup& setup);
   const StageResult& result() const { return result_; }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
@@ -113,7 +128,7 @@ class StageNlp : public Ipopt::TNLP {
  private:
   /// Factors every block at x (cached); false outside the domain.
   bool Factor(const Ipopt::Number* x, bool new_x);
-  /// The whitened coefficients V_b = [vec W_j] of every block (after Factor).
+  /// The whitened coefficients V_b = [svec W_j] of every block (after Factor).
   void Whiten();
   void Gradient(Eigen::VectorXd* g) const;
   /// The Hessian at the factored point, computed once per point.
@@ -122,10 +137,12 @@ class StageNlp : public Ipopt::TNLP {
   /// Newton step -H^{-1} g; false when H is not positive definite.
   static bool Step(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, Eigen::VectorXd* step);
 
-  StageSetup s_;
+  const StageSetup& s_;
   Eigen::VectorXd x_;                  // point of the factors
   std::vector<Eigen::MatrixXd> L_;     // Cholesky factors
-  std::vector<Eigen::MatrixXd> V_;     // whitened coefficients (m^2 x n)
+  std::vector<Eigen::MatrixXd> V_;     // whitened coefficients (SvecSize(m) x n)
+  Eigen::MatrixXd full_;               // work: [Q_1 ... Q_n] or [W_1 ... W_n], m x (m n)
+  Eigen::MatrixXd half_;               // work: L^{-1} [Q_1 ... Q_n]
   Eigen::VectorXd slack_;              // 1 + Qs x
   bool factored_ = false;
   bool factor_ok_ = false;
