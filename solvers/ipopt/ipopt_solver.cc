@@ -137,7 +137,19 @@ constexpr double kCenteringTolerance = 1e-6;
 /// semidefinite (decrement < 1), so the duality gap is known exactly, and
 /// the decrement, unlike Ipopt's gradient test, is affine invariant: it does
 /// not stall at the gradient's roundoff floor when cond(G) is large.
-constexpr double kDecrementStop = 0.25;
+/// 0.5, not 0.25: fewer Newton steps per stage with the same final gap
+/// (measured on nine benchmark cases, n = 2..12: 362 -> 323 Ipopt
+/// iterations; NOTES.md).
+constexpr double kDecrementStop = 0.5;
+
+/// Phase 1's path starts at this mu. Measured and not adopted: starting at
+/// 0.01 saves the first stage's centring (7-18 Ipopt iterations; nine
+/// benchmark cases n = 2..12: 323 -> 220 iterations in all, 0.1: 224), but
+/// on weakly infeasible problems (sup t = 0, e.g. the bounded real lemma of
+/// an unstable A, tests/analysis/l2_gain_test.cc) the path then ends where
+/// the box multipliers leave the infeasibility certificate's radius below
+/// 1e6 (6.7e4 instead of 1.8e6): `unknown` instead of `infeasible`.
+constexpr double kPhase1Mu = 1.0;
 
 /// A barrier stage ended well: Ipopt converged, or the centring stop hit.
 bool StageOk(int app_status, const StageResult& r) {
@@ -212,6 +224,21 @@ Eigen::VectorXd Predict(const ScaledStage& stage, double mu_prev, double* mu) {
   const double a = std::min(0.99, 0.95 * stage.MaxStep(d));
   *mu = mu_prev * std::max(std::pow(1.0 - a, 3.0), 1e-3);
   return a * d;
+}
+
+/// The start of a barrier path: u = (z_vars, t), G_b(z) - t I.
+BarrierPoint StartPoint(const PathShape& shape, const Eigen::VectorXd& z, double t) {
+  BarrierPoint p;
+  const Eigen::Index nv = static_cast<Eigen::Index>(shape.vars.size());
+  p.u.resize(nv + (shape.with_t ? 1 : 0));
+  for (Eigen::Index i = 0; i < nv; ++i) p.u(i) = z(shape.vars[static_cast<std::size_t>(i)]);
+  if (shape.with_t) p.u(nv) = t;
+  for (int b : shape.blocks) {
+    Eigen::MatrixXd G = shape.reduced->BlockValue(b, z);
+    if (shape.with_t) G.diagonal().array() -= t;
+    p.G.push_back(std::move(G));
+  }
+  return p;
 }
 
 /// Runs Ipopt on `nlp` with tolerance tol within the solve's iteration
@@ -388,21 +415,6 @@ PathEnd BarrierPath(const PathShape& shape, const BarrierPoint& start, double mu
   return end;
 }
 
-/// The start of a barrier path: u = (z_vars, t), G_b(z) - t I.
-BarrierPoint StartPoint(const PathShape& shape, const Eigen::VectorXd& z, double t) {
-  BarrierPoint p;
-  const Eigen::Index nv = static_cast<Eigen::Index>(shape.vars.size());
-  p.u.resize(nv + (shape.with_t ? 1 : 0));
-  for (Eigen::Index i = 0; i < nv; ++i) p.u(i) = z(shape.vars[static_cast<std::size_t>(i)]);
-  if (shape.with_t) p.u(nv) = t;
-  for (int b : shape.blocks) {
-    Eigen::MatrixXd G = shape.reduced->BlockValue(b, z);
-    if (shape.with_t) G.diagonal().array() -= t;
-    p.G.push_back(std::move(G));
-  }
-  return p;
-}
-
 /// The path's end as reduced z, duals in problem order, t.
 void PathResultInto(const PathShape& shape, const PathEnd& end, const Eigen::VectorXd& z_start,
                     NlpResult* r) {
@@ -489,7 +501,7 @@ SubResult IpoptSolver::Phase1(const std::vector<int>& vars, const std::vector<in
     status = c.app_status;
     infeasible = r.t < 0.0;
   } else {
-    // Barrier path from mu = 1 (BarrierPath).
+    // Barrier path from mu = kPhase1Mu (BarrierPath).
     PathShape shape;
     shape.reduced = &rp;
     shape.vars = vars;
@@ -498,7 +510,8 @@ SubResult IpoptSolver::Phase1(const std::vector<int>& vars, const std::vector<in
     shape.box = o_.variable_bound;
     shape.cost = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(vars.size()) + 1);
     shape.cost(shape.cost.size() - 1) = -1.0;
-    const PathEnd end = BarrierPath(shape, StartPoint(shape, zs, s.t_start), 1.0, stop_t, ctx);
+    const PathEnd end =
+        BarrierPath(shape, StartPoint(shape, zs, s.t_start), kPhase1Mu, stop_t, ctx);
     status = end.status;
     if (end.accepted) {
       PathResultInto(shape, end, zs, &r);
