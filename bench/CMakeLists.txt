@@ -20,6 +20,9 @@ foreach(src ${LPV_BENCH_SOURCES})
   endif()
 endforeach()
 
+# The Ipopt per-iteration floor (issue 3) calls Ipopt directly.
+target_link_libraries(ipopt_floor_bench PRIVATE PkgConfig::IPOPT)
+
 # The LMI solver comparison (issue 3): a tool that builds, solves (Ipopt and
 # the CSDP library) and exports one case, and a script that also runs the
 # csdp and sdpa binaries and prints the table. `cmake --build . --target

@@ -5,6 +5,7 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace lpv::ipopt_internal {
 bool ScaledStage::Build(const PathShape& shape, const BarrierPoint& base) {
@@ -71,8 +72,13 @@ bool ScaledStage::Build(const PathShape& shape, const BarrierPoint& base) {
   R_ = qr.matrixQR().topRows(nu).triangularView<Eigen::Upper>();
   const double rmax = R_.diagonal().cwiseAbs().maxCoeff();
   if (!(rmax > 0.0) || !std::isfinite(rmax)) return false;
+  // Rank deficient: a column in no block gives |R_ii| at roundoff (measured
+  // 3e-20 rmax). Ill-conditioned but full-rank late stages reach 9e-15 rmax
+  // (synthesis n = 8, N = 100 at mu = 5e-9 with the box), which a threshold
+  // of 1e-14 rmax refused as rank deficient, ending the path in
+  // numerical_failure; 4 eps rmax separates the two.
   for (Eigen::Index i = 0; i < nu; ++i) {
-    if (!(std::abs(R_(i, i)) > 1e-14 * rmax)) return false;
+    if (!(std::abs(R_(i, i)) > 4.0 * std::numeric_limits<double>::epsilon() * rmax)) return false;
   }
   const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(rows, nu);
 

@@ -17,6 +17,7 @@
 #include <numeric>
 #include <vector>
 
+#include "lpv/lmi/lmi_problem.h"
 #include "lpv/lmi/reduced_problem.h"
 #include "solvers/ipopt/stage_nlp.h"
 #include "tests/support/lmi_test_problems.h"
@@ -202,6 +203,45 @@ TEST(IpoptScaledStageTest, CostFromDualsEqualsTheDirectCost) {
   const VectorXd direct = second.StepTranspose(f.shape.cost);
   EXPECT_LT((second.setup().cost - direct).norm(), 1e-8 * direct.norm())
       << "from duals " << second.setup().cost.transpose() << "\ndirect " << direct.transpose();
+}
+
+// Build refuses a rank-deficient V (a column in no block: |R_ii| at roundoff)
+// but not a full-rank ill-conditioned one: 1 + a >= 0 and 1 + 1e-15 b >= 0
+// give |R_bb| = 1e-15 |R_aa|, the order of the late stages' smallest pivots
+// (9e-15 on the synthesis benchmark n = 8, N = 100, which a threshold of
+// 1e-14 refused), above 4 eps.
+TEST(IpoptScaledStageTest, IllConditionedIsBuiltRankDeficientIsNot) {
+  LmiProblem problem;
+  const VariableId a = problem.AddScalar("a");
+  const VariableId b = problem.AddScalar("b");
+  const VariableId c = problem.AddScalar("c");
+  const LmiExpression one = LmiExpression::Constant(MatrixXd::Identity(1, 1));
+  problem.AddLmi("a", one + problem.Var(a));
+  LmiExpression small = problem.Var(b);
+  small *= 1e-15;
+  problem.AddLmi("b", one + small);
+  problem.AddLmi("c", one + problem.Var(c));
+  const ReducedProblem rp = ReduceProblem(problem);
+  ASSERT_EQ(rp.num_reduced, 3);
+  PathShape shape;
+  shape.reduced = &rp;
+  shape.vars = {0, 1, 2};
+  shape.cost = VectorXd::Zero(3);
+  BarrierPoint base;
+  base.u = VectorXd::Zero(3);
+  // Blocks a and b only: full rank, ill-conditioned.
+  shape.blocks = {0, 1};
+  shape.vars = {0, 1};
+  shape.cost = VectorXd::Zero(2);
+  base.u = VectorXd::Zero(2);
+  for (int blk : shape.blocks) base.G.push_back(rp.BlockValue(blk, VectorXd::Zero(3)));
+  ScaledStage stage;
+  EXPECT_TRUE(stage.Build(shape, base));
+  // Column c in none of the blocks: rank deficient.
+  shape.vars = {0, 1, 2};
+  shape.cost = VectorXd::Zero(3);
+  base.u = VectorXd::Zero(3);
+  EXPECT_FALSE(stage.Build(shape, base));
 }
 
 }  // namespace
