@@ -21,7 +21,18 @@ double SpectralNorm(const Eigen::MatrixXd& m) {
 class ExpressionFunction final : public MatrixFunction {
  public:
   ExpressionFunction(std::vector<ExpressionTerm> terms, std::size_t dims) : terms_(std::move(terms)), dims_(dims) {
-    for (const ExpressionTerm& t : terms_) norms_.push_back(SpectralNorm(t.coefficient));
+    for (const ExpressionTerm& t : terms_) {
+      norms_.push_back(SpectralNorm(t.coefficient));
+      // Second derivatives, symbolically (the curvature bound).
+      std::vector<Expression> h(dims_ * dims_);
+      for (std::size_t i = 0; i < dims_; ++i) {
+        for (std::size_t j = 0; j <= i; ++j) {
+          h[i * dims_ + j] = t.gradient[i].Derivative(j);
+          h[j * dims_ + i] = h[i * dims_ + j];
+        }
+      }
+      hessians_.push_back(std::move(h));
+    }
   }
 
   Eigen::Index rows() const override { return terms_.front().coefficient.rows(); }
@@ -61,6 +72,17 @@ class ExpressionFunction final : public MatrixFunction {
       bound.slope[i] =
           TermBound(box, centre, [i](const ExpressionTerm& t) -> const Expression& { return t.gradient[i]; });
     }
+    bound.curvature.resize(dims_ * dims_);
+    for (std::size_t k = 0; k < dims_ * dims_; ++k) {
+      const std::size_t i = k / dims_, j = k % dims_;
+      if (j < i) {
+        bound.curvature[k] = bound.curvature[j * dims_ + i];
+        continue;
+      }
+      bound.curvature[k] = TermBound(box, centre, [this, k](const ExpressionTerm& t) -> const Expression& {
+        return hessians_[static_cast<std::size_t>(&t - terms_.data())][k];
+      });
+    }
     return bound;
   }
 
@@ -94,6 +116,7 @@ class ExpressionFunction final : public MatrixFunction {
 
   std::vector<ExpressionTerm> terms_;
   std::vector<double> norms_;
+  std::vector<std::vector<Expression>> hessians_;  // per term, dims^2 (row-major)
   std::size_t dims_;
 };
 

@@ -77,7 +77,7 @@ class ConstantFunction final : public MatrixFunction {
   }
   CellBound Bound(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const override {
     CheckCell(lo, hi, dims_, {});
-    return {norm_, std::vector<double>(dims_, 0.0)};
+    return {norm_, std::vector<double>(dims_, 0.0), std::vector<double>(dims_ * dims_, 0.0)};
   }
   std::vector<std::vector<double>> Breakpoints() const override {
     return std::vector<std::vector<double>>(dims_);
@@ -143,19 +143,33 @@ class PolynomialFunction final : public MatrixFunction {
     }
     CellBound bound;
     bound.slope.assign(d, 0.0);
+    bound.curvature.assign(d * d, 0.0);
+    // |theta^e| <= prod_j r_j^{e_j} on the cell (e >= 0).
+    auto power = [&](const std::vector<int>& e) {
+      double p = 1.0;
+      for (std::size_t j = 0; j < d; ++j) p *= std::pow(radius(static_cast<Eigen::Index>(j)), e[j]);
+      return p;
+    };
     for (const auto& [b, D] : expansion) {
       const double norm = SpectralNorm(D);
       if (norm == 0.0) continue;
-      double power = 1.0;
-      for (std::size_t j = 0; j < d; ++j) power *= std::pow(radius(static_cast<Eigen::Index>(j)), b[j]);
-      bound.value += norm * power;
+      bound.value += norm * power(b);
+      std::vector<int> e = b;
       for (std::size_t i = 0; i < d; ++i) {
         if (b[i] == 0) continue;
-        double p = b[i] / scale_(static_cast<Eigen::Index>(i));
+        const double si = scale_(static_cast<Eigen::Index>(i));
+        --e[i];
+        bound.slope[i] += norm * b[i] / si * power(e);
+        // d2/drho_i drho_j of theta^b: b_i b_j / (s_i s_j) theta^{b - e_i - e_j}
+        // (i != j), b_i (b_i - 1) / s_i^2 theta^{b - 2 e_i} (i == j).
         for (std::size_t j = 0; j < d; ++j) {
-          p *= std::pow(radius(static_cast<Eigen::Index>(j)), b[j] - (j == i ? 1 : 0));
+          if (e[j] == 0) continue;
+          const double sj = scale_(static_cast<Eigen::Index>(j));
+          --e[j];
+          bound.curvature[i * d + j] += norm * b[i] * (e[j] + 1) / (si * sj) * power(e);
+          ++e[j];
         }
-        bound.slope[i] += norm * p;
+        ++e[i];
       }
     }
     return bound;
@@ -229,6 +243,7 @@ class GriddedFunction final : public MatrixFunction {
     const std::size_t d = dims();
     CellBound bound;
     bound.slope.assign(d, 0.0);
+    bound.curvature.assign(d * d, 0.0);
     // The function is multilinear on the cell: the norm of it and of each
     // derivative is convex along every axis, hence largest at a corner.
     const std::size_t corners = std::size_t{1} << d;
@@ -244,6 +259,17 @@ class GriddedFunction final : public MatrixFunction {
         const auto ii = static_cast<Eigen::Index>(i);
         const double piece = lo(ii) < hi(ii) ? 0.5 * (lo(ii) + hi(ii)) : lo(ii);
         bound.slope[i] = std::max(bound.slope[i], SpectralNorm(PieceDerivative(corner, i, piece)));
+        // Multilinear: d2/drho_i^2 = 0; the mixed derivative along i, j is
+        // constant in rho_i and rho_j and multilinear in the others, so
+        // largest at a corner of theirs.
+        for (std::size_t j = i + 1; j < d; ++j) {
+          if ((c >> j) & 1U) continue;
+          const auto jj = static_cast<Eigen::Index>(j);
+          const double piece_j = lo(jj) < hi(jj) ? 0.5 * (lo(jj) + hi(jj)) : lo(jj);
+          const double m = SpectralNorm(PieceMixedDerivative(corner, i, piece, j, piece_j));
+          bound.curvature[i * d + j] = std::max(bound.curvature[i * d + j], m);
+          bound.curvature[j * d + i] = bound.curvature[i * d + j];
+        }
       }
     }
     return bound;
@@ -269,6 +295,40 @@ class GriddedFunction final : public MatrixFunction {
     a(ii) = axis[k - 1];
     b(ii) = axis[k];
     return (matrix_.Evaluate(b) - matrix_.Evaluate(a)) / (axis[k] - axis[k - 1]);
+  }
+
+  // Mixed derivative along i and j (i != j) of the piece containing
+  // (piece_i, piece_j), at rho with rho_i, rho_j replaced by the pieces'
+  // ends; zero where either axis has no piece there.
+  Eigen::MatrixXd PieceMixedDerivative(const Eigen::VectorXd& rho, std::size_t i, double piece_i,
+                                       std::size_t j, double piece_j) const {
+    std::size_t ki = 0, kj = 0;
+    if (!PieceOf(i, piece_i, &ki) || !PieceOf(j, piece_j, &kj)) {
+      return Eigen::MatrixXd::Zero(rows(), cols());
+    }
+    const std::vector<double>& ai = breakpoints_[i];
+    const std::vector<double>& aj = breakpoints_[j];
+    const auto ii = static_cast<Eigen::Index>(i);
+    const auto jj = static_cast<Eigen::Index>(j);
+    Eigen::VectorXd x = rho;
+    auto at = [&](double vi, double vj) {
+      x(ii) = vi;
+      x(jj) = vj;
+      return matrix_.Evaluate(x);
+    };
+    const Eigen::MatrixXd diff = at(ai[ki], aj[kj]) - at(ai[ki - 1], aj[kj]) - at(ai[ki], aj[kj - 1]) +
+                                 at(ai[ki - 1], aj[kj - 1]);
+    return diff / ((ai[ki] - ai[ki - 1]) * (aj[kj] - aj[kj - 1]));
+  }
+
+  // The piece [axis[k-1], axis[k]] of axis i containing `piece` (as
+  // PieceDerivative); false outside the grid or for a single point.
+  bool PieceOf(std::size_t i, double piece, std::size_t* k) const {
+    const std::vector<double>& axis = breakpoints_[i];
+    if (axis.size() < 2 || piece < axis.front() || piece > axis.back()) return false;
+    std::size_t m = static_cast<std::size_t>(std::upper_bound(axis.begin(), axis.end(), piece) - axis.begin());
+    *k = std::min(std::max<std::size_t>(m, 1), axis.size() - 1);
+    return true;
   }
 
   ParameterMatrix matrix_;
@@ -301,6 +361,11 @@ class SumFunction final : public MatrixFunction {
     const CellBound y = b_->Bound(lo, hi);
     x.value += y.value;
     for (std::size_t i = 0; i < x.slope.size(); ++i) x.slope[i] += y.slope[i];
+    if (x.curvature.empty() || y.curvature.empty()) {
+      x.curvature.clear();
+    } else {
+      for (std::size_t k = 0; k < x.curvature.size(); ++k) x.curvature[k] += y.curvature[k];
+    }
     return x;
   }
   std::vector<std::vector<double>> Breakpoints() const override {
@@ -328,9 +393,20 @@ class ProductFunction final : public MatrixFunction {
     const CellBound y = b_->Bound(lo, hi);
     CellBound z;
     z.value = x.value * y.value;
-    z.slope.resize(x.slope.size());
-    for (std::size_t i = 0; i < x.slope.size(); ++i) {
+    const std::size_t d = x.slope.size();
+    z.slope.resize(d);
+    for (std::size_t i = 0; i < d; ++i) {
       z.slope[i] = x.slope[i] * y.value + x.value * y.slope[i];
+    }
+    // d2(AB)/drho_i drho_j = A_ij B + A_i B_j + A_j B_i + A B_ij.
+    if (!x.curvature.empty() && !y.curvature.empty()) {
+      z.curvature.resize(d * d);
+      for (std::size_t i = 0; i < d; ++i) {
+        for (std::size_t j = 0; j < d; ++j) {
+          z.curvature[i * d + j] = x.curvature[i * d + j] * y.value + x.slope[i] * y.slope[j] +
+                                   x.slope[j] * y.slope[i] + x.value * y.curvature[i * d + j];
+        }
+      }
     }
     return z;
   }
@@ -358,6 +434,7 @@ class ScaledFunction final : public MatrixFunction {
     CellBound x = a_->Bound(lo, hi);
     x.value *= std::abs(s_);
     for (double& v : x.slope) v *= std::abs(s_);
+    for (double& v : x.curvature) v *= std::abs(s_);
     return x;
   }
   std::vector<std::vector<double>> Breakpoints() const override { return a_->Breakpoints(); }
@@ -406,15 +483,24 @@ class BlockFunction final : public MatrixFunction {
   CellBound Bound(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const override {
     CellBound total;
     total.slope.assign(dims(), 0.0);
+    total.curvature.assign(dims() * dims(), 0.0);
+    bool curvature = true;
     for (const auto& row : blocks_) {
       for (const auto& f : row) {
         const CellBound b = f->Bound(lo, hi);
         total.value += b.value * b.value;
         for (std::size_t i = 0; i < dims(); ++i) total.slope[i] += b.slope[i] * b.slope[i];
+        if (b.curvature.empty()) {
+          curvature = false;
+        } else {
+          for (std::size_t k = 0; k < b.curvature.size(); ++k) total.curvature[k] += b.curvature[k] * b.curvature[k];
+        }
       }
     }
     total.value = std::sqrt(total.value);
     for (double& v : total.slope) v = std::sqrt(v);
+    for (double& v : total.curvature) v = std::sqrt(v);
+    if (!curvature) total.curvature.clear();
     return total;
   }
   std::vector<std::vector<double>> Breakpoints() const override {

@@ -2,10 +2,13 @@
 // rigorous bounds on their size and slope over any cell of the box.
 //
 // The whole-set certificates of lpv/analysis (whole_set_check.h) need, for a
-// cell [lo, hi] of the parameter box, upper bounds on sup ||F(rho)||_2 and
-// sup ||dF/drho_i||_2 over the cell: a condition that holds with margin at
-// the cell's centre then holds on the whole cell when the margin exceeds the
-// slope bound times the half-widths. Each function says where it is smooth:
+// cell [lo, hi] of the parameter box, upper bounds on sup ||F(rho)||_2,
+// sup ||dF/drho_i||_2 and sup ||d2F/drho_i drho_j||_2 over the cell: a
+// condition that holds with margin at the cell's centre then holds on the
+// whole cell when the margin exceeds the slope bound times the half-widths
+// (first order), or when the first-order Taylor model at the centre keeps it
+// at the cell's corners by more than the curvature bound's remainder (second
+// order). Each function says where it is smooth:
 // Breakpoints() lists, per axis, the interior points (grid lines of a
 // gridded table) that a cell must not straddle.
 //
@@ -32,10 +35,14 @@
 namespace lpv {
 
 /// Bounds over one cell: value >= sup ||F||_2, slope[i] >= sup ||dF/drho_i||_2
-/// (dims() entries), both finite and >= 0.
+/// (dims() entries), both finite and >= 0; curvature[i * dims() + j] >=
+/// sup ||d2F/drho_i drho_j||_2 (dims()^2 entries, symmetric), or empty when
+/// the function gives no second-order bound (a composition with such a
+/// function has none either; the refinement then uses the slopes only).
 struct CellBound {
   double value = 0.0;
   std::vector<double> slope;
+  std::vector<double> curvature;
 };
 
 /// An immutable rows() x cols() matrix function of rho (dims() entries).

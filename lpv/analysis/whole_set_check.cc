@@ -58,6 +58,58 @@ std::vector<Cell> InitialCells(const std::vector<std::vector<double>>& axes) {
   return cells;
 }
 
+// The second-order bound of the header: F(c + delta) = F(c) + sum_i delta_i
+// D_i + R with D_i = dF/drho_i(c) and ||R||_2 <= 1/2 sum_ij r_i r_j
+// curvature_ij (Taylor's theorem with the integral remainder; the cell
+// does not straddle a breakpoint, so F is smooth on it), and
+// lambda_min(F(c) + sum_i delta_i D_i) is concave in delta, hence least at a
+// corner of the cell. So lambda_min(F) >= min over the corners of
+// lambda_min(F(c) + sum_i s_i r_i D_i) - the remainder bound - the rounding
+// allowances of the corner eigenvalues. -inf when the function gives no
+// curvature bound. The first-order bound's sum r_i S(D_i) over the cell is
+// replaced by the exact variation of the linear model, which is much smaller
+// when the terms of F (A'P + PA) cancel: the slope bounds of a product are
+// products of norms.
+double SecondOrderLowerBound(const MatrixFunction& f, const Eigen::MatrixXd& at_centre,
+                             const Eigen::VectorXd& centre, const Eigen::VectorXd& radius,
+                             const CellBound& bound) {
+  const double minus_inf = -std::numeric_limits<double>::infinity();
+  const std::size_t d = f.dims();
+  if (bound.curvature.size() != d * d) return minus_inf;
+  std::vector<std::size_t> axes;
+  double remainder = 0.0;
+  for (std::size_t i = 0; i < d; ++i) {
+    const double ri = radius(static_cast<Eigen::Index>(i));
+    if (ri > 0.0) axes.push_back(i);
+    for (std::size_t j = 0; j < d; ++j) {
+      remainder += 0.5 * ri * radius(static_cast<Eigen::Index>(j)) * bound.curvature[i * d + j];
+    }
+  }
+  if (!std::isfinite(remainder) || axes.size() > 10) return minus_inf;
+  std::vector<Eigen::MatrixXd> step;  // r_i D_i, symmetrised
+  double step_norms = 0.0;
+  for (std::size_t i : axes) {
+    const Eigen::MatrixXd D = f.Derivative(centre, i);
+    step.push_back(radius(static_cast<Eigen::Index>(i)) * 0.5 * (D + D.transpose()));
+    step_norms += step.back().cwiseAbs().sum();
+  }
+  const double eps = std::numeric_limits<double>::epsilon();
+  double lowest = std::numeric_limits<double>::infinity();
+  const std::size_t corners = std::size_t{1} << axes.size();
+  for (std::size_t c = 0; c < corners; ++c) {
+    Eigen::MatrixXd m = at_centre;
+    for (std::size_t k = 0; k < axes.size(); ++k) m += ((c >> k) & 1U) ? step[k] : Eigen::MatrixXd(-step[k]);
+    const SmallestEigenvalue e = SmallestSymmetricEigenvalue(m);
+    // Rounding: the eigenvalue's own allowance, the sum of the corner terms
+    // (entrywise, so an upper bound of their rounding), and the forming of
+    // F(c) and D_i, majorised by the cell bounds as in the first-order test.
+    const double allowance = e.allowance + 10.0 * static_cast<double>(f.rows()) * eps *
+                                               (bound.value + step_norms);
+    lowest = std::min(lowest, e.value - allowance);
+  }
+  return lowest - remainder;
+}
+
 }  // namespace
 
 const char* WholeSetOutcomeName(WholeSetCheck::Outcome outcome) {
@@ -144,7 +196,8 @@ PositiveDefiniteCheck CheckPositiveDefinite(const std::vector<MatrixFunctionPtr>
     std::vector<double> contribution(d, 0.0);
     std::vector<double> cell_lower(nf), cell_norm(nf);
     for (std::size_t f = 0; f < nf; ++f) {
-      SmallestEigenvalue e = SmallestSymmetricEigenvalue(functions[f]->Evaluate(centre));
+      const Eigen::MatrixXd at_centre = functions[f]->Evaluate(centre);
+      SmallestEigenvalue e = SmallestSymmetricEigenvalue(at_centre);
       const CellBound bound = functions[f]->Bound(cell.lo, cell.hi);
       // The rounding of forming F(c) from its terms (A'P + PA + ...) is of
       // the order of the sum of the terms' norms, which the cell bound
@@ -168,6 +221,11 @@ PositiveDefiniteCheck CheckPositiveDefinite(const std::vector<MatrixFunctionPtr>
         contribution[i] = std::max(contribution[i], c);
       }
       cell_lower[f] = e.value - e.allowance - drop;
+      if (options.second_order &&
+          !(cell_lower[f] > 0.0 && cell_lower[f] >= options.margin_fraction * e.value)) {
+        cell_lower[f] = std::max(cell_lower[f], SecondOrderLowerBound(*functions[f], at_centre, centre,
+                                                                     radius, bound));
+      }
       cell_norm[f] = bound.value;
       // Certified when positive and within the requested fraction of the
       // centre value (so the reported bound is within that fraction of the

@@ -12,7 +12,21 @@
 //   L_i(v) = 2 (S(dA_i) S(P) + S(A) S(dP_i)) + 2 alpha S(dP_i)
 //            + sum_j |v_j| S(d2P_ij)
 // and S(F) >= sup over the cell of ||F||_2 (MatrixFunction::Bound). The same
-// bound with L_i = S(dP_i) covers lambda_min(P). A cell whose lower bounds
+// bound with L_i = S(dP_i) covers lambda_min(P).
+//
+// Second order, for a cell the first-order bound does not certify: with
+// D_i = dM/drho_i at the centre and K_ij >= sup ||d2M/drho_i drho_j||_2
+// over the cell (MatrixFunction::Bound's curvature),
+//   lambda_min(M(rho, v)) >= min over the cell's corners s of
+//     lambda_min(M(c, v) + sum_i s_i r_i D_i) - 1/2 sum_ij r_i r_j K_ij,
+// since lambda_min of the linear model is concave in rho - c (least at a
+// corner) and the Taylor remainder is bounded by the curvature. The linear
+// part is exact, so terms that cancel in M (A'P + PA) are not paid for as
+// products of norms, and the remainder shrinks with the square of the cell
+// size. Measured: the LPVTools catalog loop's rate-bounded bounded real
+// lemma (problems/catalog/lpvtools_tan_hang_chai.json, basis:p,p^2,1/p,
+// sqrt(p)) was inconclusive after 200000 cells (0 certified) with first
+// order only and is certified with 4097 cells with both. A cell whose lower bounds
 // are positive (above the rounding allowance of the eigenvalue computation)
 // is certified; otherwise it is split, until every cell is certified, a
 // centre is found where M or P is not positive definite (a violation: the
@@ -48,6 +62,10 @@ struct WholeSetCheckOptions {
   /// (0: stop refining as soon as the bound is positive, which proves the
   /// verdict with the fewest cells but reports a margin near 0).
   double margin_fraction = 0.5;
+  /// When the first-order bound does not certify a cell, also try the
+  /// second-order one (file comment; functions without curvature bounds
+  /// skip it). Off: first order only (for comparisons).
+  bool second_order = true;
 };
 
 /// Outcome of CheckWholeSet.

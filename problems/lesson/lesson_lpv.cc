@@ -38,7 +38,8 @@ class LessonInputFunction final : public MatrixFunction {
     Check(hi);
     if (!(lo(0) <= hi(0))) throw std::invalid_argument("lesson input matrix: lo > hi");
     const double g = LessonPlantCoefficients(lo(0)).g;  // g decreasing: largest at lo
-    return {g, {0.8 * g * g}};
+    // |g'| = 0.8 g^2, g'' = 1.28 g^3: also largest at lo.
+    return {g, {0.8 * g * g}, {1.28 * g * g * g}};
   }
   std::vector<std::vector<double>> Breakpoints() const override { return {{}}; }
 

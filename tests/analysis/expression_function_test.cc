@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "lpv/core/error.h"
@@ -59,6 +60,17 @@ TEST(ExpressionFunctionTest, BoundsContainSamplesAndTightenOnSmallCells) {
     }
     EXPECT_GE(b.value, value) << width;
     EXPECT_GE(b.slope[0], slope) << width;
+    // Curvature: d2/dq2 = 2/q^3 M1 - 1/(4 q^1.5) M2, sampled as the value.
+    double curvature = 0.0;
+    for (int k = 0; k <= 200; ++k) {
+      const double q = lo(0) + width * k / 200.0;
+      Eigen::MatrixXd second(2, 2);
+      second << 2.0 / (q * q * q) * 1 + 0.25 / std::pow(q, 1.5) * 1, 2.0 / (q * q * q) * 0.5,
+          2.0 / (q * q * q) * 0.5, 2.0 / (q * q * q) * 2 - 0.25 / std::pow(q, 1.5) * 3;
+      curvature = std::max(curvature, Norm(second));
+    }
+    ASSERT_EQ(b.curvature.size(), 1U);
+    EXPECT_GE(b.curvature[0], curvature * (1 - 1e-12)) << width;
     if (width == 0.01) {
       // Over a cell of width w the bound exceeds the sampled sup by about
       // w times the slope bound; 0.01 * 5 leaves 5 % here.

@@ -60,6 +60,37 @@ CellBound SampledSup(const MatrixFunction& f, const Eigen::VectorXd& lo, const E
   return sup;
 }
 
+// Largest norm of each second derivative d2F/drho_i drho_j over `samples`
+// random points strictly inside the cell, by central differences of
+// Derivative (step h = 1e-5 of the width: truncation O(h^2) times third
+// derivatives of size O(1), rounding O(1e-16 / h); the comparisons allow
+// 1e-6 relative).
+std::vector<double> SampledCurvature(const MatrixFunction& f, const Eigen::VectorXd& lo,
+                                     const Eigen::VectorXd& hi, int samples, std::mt19937* rng) {
+  const std::size_t d = f.dims();
+  std::vector<double> sup(d * d, 0.0);
+  std::uniform_real_distribution<double> u(0.01, 0.99);
+  for (int s = 0; s < samples; ++s) {
+    Eigen::VectorXd rho(static_cast<Eigen::Index>(d));
+    for (std::size_t j = 0; j < d; ++j) {
+      const auto jj = static_cast<Eigen::Index>(j);
+      rho(jj) = lo(jj) + u(*rng) * (hi(jj) - lo(jj));
+    }
+    for (std::size_t i = 0; i < d; ++i) {
+      for (std::size_t j = 0; j < d; ++j) {
+        const auto jj = static_cast<Eigen::Index>(j);
+        const double h = 1e-5 * (hi(jj) - lo(jj));
+        Eigen::VectorXd up = rho, down = rho;
+        up(jj) += h;
+        down(jj) -= h;
+        const Eigen::MatrixXd second = (f.Derivative(up, i) - f.Derivative(down, i)) / (2.0 * h);
+        sup[i * d + j] = std::max(sup[i * d + j], Norm2(second));
+      }
+    }
+  }
+  return sup;
+}
+
 TEST(MatrixFunctionTest, PolynomialValueMatchesClosedForm) {
   const MatrixFunctionPtr f = SamplePolynomial();
   const Eigen::Vector2d rho(0.8, 1.0);  // theta = (0.6, 1.0)
@@ -157,6 +188,45 @@ TEST(MatrixFunctionTest, CompositionsBoundProductsAndSums) {
   const Eigen::MatrixXd expected = p->Evaluate(rho).transpose() * g->Evaluate(rho) - 2.0 * g->Evaluate(rho);
   EXPECT_LT((h->Evaluate(rho) - expected).norm(), 1e-13);
   EXPECT_EQ(h->Breakpoints()[0], (std::vector<double>{0.0, 1.0, 3.0}));
+}
+
+TEST(MatrixFunctionTest, CurvatureBoundsCoverSampledSecondDerivatives) {
+  const MatrixFunctionPtr p = SamplePolynomial();
+  const MatrixFunctionPtr g = MakeFunction(SampleGridded(), 2);
+  const MatrixFunctionPtr blocks = Block({{p, g}, {Transposed(g), Scaled(3.0, p)}});
+  const MatrixFunctionPtr h = Sum(Product(Transposed(p), Product(g, p)), Scaled(-2.0, g));
+  std::mt19937 rng(5);
+  // Inside the grid cell a in [1, 3], b in [-1, 1] (a cell may not straddle
+  // a grid point).
+  const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> cells{
+      {Eigen::Vector2d(1.2, -0.8), Eigen::Vector2d(2.5, 0.9)},
+      {Eigen::Vector2d(1.0, -1.0), Eigen::Vector2d(3.0, 1.0)},
+      {Eigen::Vector2d(2.0, 0.1), Eigen::Vector2d(2.01, 0.12)}};
+  for (const MatrixFunctionPtr& f : {p, g, blocks, h}) {
+    for (const auto& [lo, hi] : cells) {
+      const CellBound bound = f->Bound(lo, hi);
+      ASSERT_EQ(bound.curvature.size(), 4U);
+      const std::vector<double> sup = SampledCurvature(*f, lo, hi, 200, &rng);
+      for (std::size_t k = 0; k < 4; ++k) {
+        EXPECT_GE(bound.curvature[k], sup[k] * (1 - 1e-6) - 1e-9) << "entry " << k;
+      }
+      EXPECT_EQ(bound.curvature[1], bound.curvature[2]);  // symmetric
+    }
+  }
+  // Multilinear pieces: no curvature along an axis, and the mixed bound is
+  // exact (the mixed derivative is multilinear in the other axes, constant
+  // here with two axes).
+  const CellBound gb = g->Bound(cells[0].first, cells[0].second);
+  EXPECT_EQ(gb.curvature[0], 0.0);
+  EXPECT_EQ(gb.curvature[3], 0.0);
+  const std::vector<double> gs = SampledCurvature(*g, cells[0].first, cells[0].second, 20, &rng);
+  EXPECT_NEAR(gb.curvature[1], gs[1], 1e-6 * gb.curvature[1]);
+  // The polynomial's bound tends to the second derivative's norm at the
+  // centre on small cells.
+  const Eigen::Vector2d c(0.4, -0.2), r(1e-7, 1e-7);
+  const CellBound pb = p->Bound(c - r, c + r);
+  const std::vector<double> ps = SampledCurvature(*p, c - r, c + r, 5, &rng);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(pb.curvature[k], ps[k], 1e-4 * std::max(1.0, ps[k]));
 }
 
 TEST(MatrixFunctionTest, RejectsBadData) {

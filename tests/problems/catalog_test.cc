@@ -133,6 +133,31 @@ TEST(CatalogTest, LpvtoolsRateBoundedGainWithBasisFunctions) {
   EXPECT_NEAR(found[0], found[1], 1e-5 * found[1]);
 }
 
+// The rate-bounded bound with the basis over the whole interpolated loop
+// (the gridded model interpolates between the grid points): the
+// refinement's first-order cell bounds do not close (0 cells certified
+// within the budget), the second-order ones do (measured: 4097 cells). The
+// whole-set gamma is an upper bound, so at least the grid-point optimum.
+TEST(CatalogTest, LpvtoolsRateBoundedGainHoldsOverTheWholeLoopBySecondOrderBounds) {
+  const Entry e = Load("lpvtools_tan_hang_chai.json");
+  auto solver = MakeIpoptSolver();
+  L2GainOptions basis;
+  basis.lyapunov = LyapunovClass::Parse("basis:p,p^2,1/p,sqrt(p)");
+  const L2GainReport r = L2GainModel(e.problem.model, *solver, basis);
+  ASSERT_EQ(r.verdict, Verdict::kFeasible) << r.summary;
+  EXPECT_EQ(r.guarantee, CertificateGuarantee::kWholeSetRefinement) << r.summary;
+  EXPECT_GE(r.gamma, r.gamma_lmi);
+  EXPECT_GE(r.gamma_lmi, double(e.reference["published"]["gamma_rate_0_1_basis"]) * (1 - 3e-3));
+  EXPECT_LT(r.whole_set.cells, 100000);
+  L2GainOptions first_order = basis;
+  first_order.whole_set.second_order = false;
+  first_order.whole_set.max_cells = 20000;
+  first_order.max_rounds = 1;
+  const L2GainReport f = L2GainModel(e.problem.model, *solver, first_order);
+  EXPECT_NE(f.verdict, Verdict::kFeasible) << f.summary;
+  EXPECT_EQ(f.whole_set.certified_cells, 0) << f.summary;
+}
+
 TEST(CatalogTest, FrozenStableTimeVaryingUnstableSystemsHaveNoCertificate) {
   for (const char* name : {"markus_yamabe.json", "vinograd.json"}) {
     const Entry e = Load(name);
