@@ -262,6 +262,46 @@ L2GainReport Run(const Plant& plant, const ParameterSet* parameters, const std::
       report.verdict = Verdict::kFeasible;
       report.guarantee = CertificateGuarantee::kWholeSetRefinement;
       report.gamma = gamma_c;
+      if (slack > options.slack) {
+        // The tenfold step overshot by up to 10x: bisect the slack (in log)
+        // between the last one that failed and this one, on the same samples.
+        double failed = slack / 10.0, works = slack;
+        for (int step = 0; step < options.tighten_steps; ++step) {
+          const double mid = std::sqrt(failed * works);
+          const double gamma_m = std::max(0.0, report.gamma_lmi) * (1.0 + mid) + 1e-12;
+          const BrlLmi tight = BuildBrl(plant, report.basis, report.samples, report.rate_vertices, gamma_m, p_cap, names);
+          LmiSolution st = solver.Solve(tight.problem, options.solve);
+          ++report.solves;
+          bool ok = st.x.size() == tight.problem.num_scalars();
+          const int tt = ok ? tight.problem.variable(tight.t).offset : 0;
+          ok = ok && st.x(tt) > 0.0;
+          VerdictReport tight_verdict;
+          if (ok) {
+            st.x(tt) *= 0.5;
+            tight_verdict = Verify(tight.problem, st, options.verdict);
+            ok = tight_verdict.verdict == Verdict::kFeasible;
+          }
+          std::vector<Eigen::MatrixXd> tight_p;
+          PositiveDefiniteCheck tight_check;
+          if (ok) {
+            for (VariableId v : tight.P) tight_p.push_back(tight.problem.VariableValue(v, st.x));
+            const BrlLeaves tl = MakeLeaves(plant, report.basis, tight_p);
+            std::vector<MatrixFunctionPtr> tf{tl.p};
+            for (const Eigen::VectorXd& v : report.rate_vertices) tf.push_back(NegatedBrl(tl, v, gamma_m));
+            tight_check = CheckPositiveDefinite(tf, lo, hi, axes, whole_set);
+            ok = tight_check.outcome == WholeSetCheck::Outcome::kCertified;
+          }
+          if (ok) {
+            works = mid;
+            report.gamma = gamma_m;
+            report.P = std::move(tight_p);
+            report.whole_set = std::move(tight_check);
+            report.lmi_verdict = std::move(tight_verdict);
+          } else {
+            failed = mid;
+          }
+        }
+      }
       break;
     }
     report.verdict = Verdict::kUnknown;
@@ -501,6 +541,9 @@ void L2GainOptions::Check() const {
   if (!(slack > 0.0) || !std::isfinite(slack)) ThrowInputError(source, "slack", "must be finite and > 0", FormatNumber(slack));
   if (min_axis_samples < 2) ThrowInputError(source, "min_axis_samples", "must be >= 2", std::to_string(min_axis_samples));
   if (max_rounds < 1) ThrowInputError(source, "max_rounds", "must be >= 1", std::to_string(max_rounds));
+  if (tighten_steps < 0 || tighten_steps > 20) {
+    ThrowInputError(source, "tighten_steps", "must be in 0..20", std::to_string(tighten_steps));
+  }
   if (polya_order < 0 || polya_order > 12) {
     ThrowInputError(source, "polya_order", "must be an integer in 0..12", std::to_string(polya_order));
   }

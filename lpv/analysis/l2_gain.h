@@ -19,7 +19,9 @@
 //  3. The whole-set check (whole_set_check.h) of P and -N(., v, gamma_c) on
 //     the box. When it fails, its violating points become samples (as in
 //     Certify) and the slack grows tenfold (up to 1), since a bound that is
-//     tight at the samples is usually tight just beside them.
+//     tight at the samples is usually tight just beside them. Once a grown
+//     slack certifies, tighten_steps bisection steps between it and the
+//     last failed one look for a smaller certified gamma.
 // The reported gamma is gamma_c: a verified upper bound over the whole set.
 #ifndef LPV_ANALYSIS_L2_GAIN_H_
 #define LPV_ANALYSIS_L2_GAIN_H_
@@ -42,6 +44,11 @@ struct L2GainOptions {
   /// certificate strict (first round; multiplied by 10 after each round
   /// whose whole-set check fails, up to 1).
   double slack = 1e-2;
+  /// After a whole-set certificate at a slack grown past `slack`, this many
+  /// bisection steps (geometric, between the last failed slack and the
+  /// certified one, same samples) look for a smaller certified gamma (>= 0;
+  /// each costs a solve and a whole-set check).
+  int tighten_steps = 3;
   int min_axis_samples = 5;
   int max_rounds = 12;
   /// Polya order d of a parameter-dependent P on a polytope (>= 0).

@@ -149,6 +149,15 @@ TEST(CatalogTest, LpvtoolsRateBoundedGainHoldsOverTheWholeLoopBySecondOrderBound
   EXPECT_GE(r.gamma, r.gamma_lmi);
   EXPECT_GE(r.gamma_lmi, double(e.reference["published"]["gamma_rate_0_1_basis"]) * (1 - 3e-3));
   EXPECT_LT(r.whole_set.cells, 100000);
+  // The slack grew tenfold per round to 1 (gamma_c = 2 gamma_lmi); the
+  // bisection after it finds a smaller certified gamma (measured 2.2508
+  // against 2.8814), and without it gamma_c is 2 gamma_lmi.
+  L2GainOptions untightened = basis;
+  untightened.tighten_steps = 0;
+  const L2GainReport u = L2GainModel(e.problem.model, *solver, untightened);
+  ASSERT_EQ(u.verdict, Verdict::kFeasible) << u.summary;
+  EXPECT_NEAR(u.gamma, 2.0 * u.gamma_lmi, 1e-9 * u.gamma);
+  EXPECT_LT(r.gamma, 0.9 * u.gamma) << r.summary;
   L2GainOptions first_order = basis;
   first_order.whole_set.second_order = false;
   first_order.whole_set.max_cells = 20000;
