@@ -20,11 +20,14 @@
 // the table's feedback with |u| <= 8; default table: the lesson's design,
 // default rate 0.9) with rho(t) chosen by the search within |rho'| <= NU
 // (lpv::FalsifyNonlinear: the schedule of the linearisation, then the
-// nonlinear loop simulated from each amplitude). --json prints "found",
-// "growth_rate" (the largest nonlinear one), "amplitude", "runs" ([{amplitude,
-// growth_rate (null when diverged), diverged, ok}]), "linearised" (found,
-// growth_rate, period, waypoints, dwells), "trajectory", "horizon",
-// "seconds", "summary".
+// nonlinear loop simulated from each amplitude; with --refine N, the
+// schedule optimised on the nonlinear loop by N simulations per amplitude).
+// --json prints "found", "growth_rate" (the largest nonlinear one),
+// "amplitude", "runs" ([{amplitude, growth_rate (null when diverged),
+// diverged, ok, refined, linearised_schedule_growth, evaluations}]),
+// "linearised" (found, growth_rate, period, waypoints, dwells), "schedule"
+// (period, waypoints, dwells of the largest growth's run), "trajectory" (its
+// corners), "horizon", "seconds", "summary".
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -53,7 +56,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: lpv falsify FILE|lesson [--table T.json] [--rate NU] [--horizon T] [--waypoints K] [--starts N] [--seed S] "
-    "[--csv FILE] [--json]; lesson also [--amplitudes A1,A2,...]";
+    "[--csv FILE] [--json]; lesson also [--amplitudes A1,A2,...] [--refine N]";
 
 nlohmann::ordered_json Rows(const Eigen::MatrixXd& m) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -71,6 +74,7 @@ int RunFalsifyLesson(const ParsedOptions& parsed, FalsifyOptions search) {
   if (std::isnan(search.rate)) search.rate = lesson::kScheduleRateLimit;
   options.search = search;
   if (const auto text = parsed.Text("--amplitudes")) options.amplitudes = ParseNumberList("falsify lesson", "--amplitudes", *text);
+  options.refine_evaluations = static_cast<int>(parsed.Integer("--refine", 0, 100000).value_or(0));
   std::shared_ptr<const GainTable> table;
   std::string subject = "the lesson's table";
   if (const auto path = parsed.Text("--table")) {
@@ -97,7 +101,9 @@ int RunFalsifyLesson(const ParsedOptions& parsed, FalsifyOptions search) {
     Json runs = Json::array();
     for (const NonlinearRun& run : r.runs) {
       runs.push_back({{"amplitude", run.amplitude}, {"growth_rate", NumberOrNull(run.growth_rate)},
-                      {"diverged", run.diverged}, {"ok", run.ok}});
+                      {"diverged", run.diverged}, {"ok", run.ok}, {"refined", run.refined},
+                      {"linearised_schedule_growth", NumberOrNull(run.linearised_schedule_growth)},
+                      {"evaluations", run.evaluations}});
     }
     j["runs"] = runs;
     const FalsifyReport& lin = r.linearised;
@@ -105,7 +111,10 @@ int RunFalsifyLesson(const ParsedOptions& parsed, FalsifyOptions search) {
     for (const Eigen::VectorXd& p : lin.schedule.waypoints) w.push_back(std::vector<double>(p.data(), p.data() + p.size()));
     j["linearised"] = {{"found", lin.found}, {"growth_rate", NumberOrNull(lin.growth_rate)},
                        {"period", lin.schedule.period}, {"waypoints", w}, {"dwells", lin.schedule.dwells}};
-    j["trajectory"] = Rows(lin.trajectory);
+    Json sw = Json::array();
+    for (const Eigen::VectorXd& p : r.schedule.waypoints) sw.push_back(std::vector<double>(p.data(), p.data() + p.size()));
+    j["schedule"] = {{"period", r.schedule.period}, {"waypoints", sw}, {"dwells", r.schedule.dwells}};
+    j["trajectory"] = Rows(r.trajectory.rows() > 0 ? r.trajectory : lin.trajectory);
     j["horizon"] = lin.horizon;
     j["rate"] = search.rate;
     j["seconds"] = r.seconds;
@@ -121,7 +130,8 @@ int RunFalsifyLesson(const ParsedOptions& parsed, FalsifyOptions search) {
 
 int RunFalsify(const Args& args) {
   const ParsedOptions parsed(args, {"--json"},
-                             {"--rate", "--horizon", "--waypoints", "--starts", "--seed", "--csv", "--table", "--amplitudes"},
+                             {"--rate", "--horizon", "--waypoints", "--starts", "--seed", "--csv", "--table", "--amplitudes",
+                              "--refine"},
                              kUsage);
   parsed.RequirePositional(1, "FILE or lesson");
   FalsifyOptions options;
@@ -132,8 +142,8 @@ int RunFalsify(const Args& args) {
   options.seed = static_cast<std::uint64_t>(parsed.Integer("--seed", 0, 1L << 53).value_or(1));
   const std::string file = parsed.positional()[0];
   if (file == "lesson") return RunFalsifyLesson(parsed, options);
-  if (parsed.Has("--amplitudes")) {
-    throw UsageError{"--amplitudes applies to 'lesson' (a nonlinear loop) only\n" + std::string(kUsage)};
+  if (parsed.Has("--amplitudes") || parsed.Has("--refine")) {
+    throw UsageError{"--amplitudes and --refine apply to 'lesson' (a nonlinear loop) only\n" + std::string(kUsage)};
   }
   const LpvProblem problem = LoadProblemFile(file);
   std::string subject = problem.model.name();

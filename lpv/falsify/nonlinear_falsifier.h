@@ -16,6 +16,17 @@
 // simulation succeeded, or when it diverged (the integration failed after
 // |x| passed 1e3 |x(0)|, as in a finite-time blow-up). The integrator's
 // absolute tolerance is the options' times the amplitude.
+//
+// Then, with refine_evaluations > 0, the schedule is optimised on the
+// nonlinear loop itself, per amplitude: Nelder-Mead over the waypoints and
+// dwells (schedule_parametrisation.h; the same number of waypoints, the
+// same horizon, periods at most half of it), starting from the
+// linearisation's schedule, maximising the nonlinear growth from that
+// amplitude measured by CVODE. A schedule that makes the loop diverge ends
+// the search for that amplitude. The run keeps the better of the two
+// schedules, so refining never lowers a growth; at large amplitudes, where
+// the nonlinearity decides, the linearisation's worst schedule need not be
+// the nonlinear loop's.
 #ifndef LPV_FALSIFY_NONLINEAR_FALSIFIER_H_
 #define LPV_FALSIFY_NONLINEAR_FALSIFIER_H_
 
@@ -48,6 +59,9 @@ struct NonlinearFalsifyOptions {
   FalsifyOptions search;
   /// |x(0)| of the nonlinear runs, each > 0 and finite, 1 to 16 of them.
   std::vector<double> amplitudes{1e-3, 1e-1, 1.0, 10.0};
+  /// Nonlinear simulations per amplitude for optimising the schedule on the
+  /// nonlinear loop (0..100000; 0: the linearisation's schedule only).
+  int refine_evaluations = 0;
   /// Throws InputError for values outside the documented ranges.
   void Check() const;
 };
@@ -63,6 +77,14 @@ struct NonlinearRun {
   bool diverged = false;  ///< the integration failed after |x| passed 1e3 |x(0)|
   bool ok = false;        ///< simulated to T (or diverged)
   std::string message;    ///< integrator message when not ok
+  /// The schedule of this run: the linearisation's, or the refined one when
+  /// refining found a larger growth.
+  PeriodicSchedule schedule;
+  /// The growth along the linearisation's schedule (= growth_rate unless
+  /// refined).
+  double linearised_schedule_growth = std::numeric_limits<double>::quiet_NaN();
+  bool refined = false;   ///< the refined schedule grows faster and is kept
+  int evaluations = 0;    ///< nonlinear simulations of the refinement
 };
 
 struct NonlinearFalsifyReport {
@@ -74,6 +96,9 @@ struct NonlinearFalsifyReport {
   double amplitude = std::numeric_limits<double>::quiet_NaN();
   /// [t, |x|, x...] of the run with the largest growth.
   Eigen::MatrixXd states;
+  /// That run's schedule, and its corners [t, rho...] over the horizon.
+  PeriodicSchedule schedule;
+  Eigen::MatrixXd trajectory;
   /// Largest relative difference between the supplied linearisation and
   /// difference quotients of f at x = 0 (at the schedule's waypoints).
   double linearisation_error = 0.0;

@@ -5,8 +5,10 @@
 //    term -beta |x|^2 x: at a tiny amplitude the nonlinear loop grows like
 //    its linearisation; at a large one the cubic damping wins; with the
 //    opposite sign (softening) a large amplitude diverges;
+//  - the schedule optimised on the nonlinear loop grows faster than the
+//    linearisation's where the nonlinearity matters;
 //  - the lesson's loop at its certified rate 0.9 is never found growing,
-//    from any amplitude;
+//    from any amplitude, also with the schedule optimised on it;
 //  - a wrong linearisation, a loop not in deviation coordinates and bad
 //    options are rejected; the command.
 #include "lpv/falsify/nonlinear_falsifier.h"
@@ -87,6 +89,39 @@ TEST(NonlinearFalsifierTest, SofteningLoopDivergesFromALargeAmplitude) {
   EXPECT_TRUE(std::isinf(r.growth_rate));
 }
 
+// Optimising the schedule on the nonlinear loop: at |x(0)| = 1 the cubic
+// damping already matters (growth 0.045 /s along the linearisation's
+// schedule, measured), so the schedule that is worst for the linearisation
+// is not the nonlinear loop's worst; the refinement must find a faster one
+// (measured 0.0493 /s with a period of 3.42 s instead of 3.15 s), never a
+// slower one, within its budget, and keep
+// the schedule admissible (period within half the horizon). At 1e-9 it
+// cannot beat the linearisation's optimum by more than the search's
+// accuracy.
+TEST(NonlinearFalsifierTest, ScheduleOptimisedOnTheNonlinearLoopGrowsFaster) {
+  const Polytope my = MarkusYamabe();
+  NonlinearFalsifyOptions o = Options({1e-9, 1.0});
+  o.refine_evaluations = 150;
+  const NonlinearFalsifyReport r = FalsifyNonlinear(Cubic(my.A, -0.1), my.space, o);
+  ASSERT_EQ(r.runs.size(), 2u);
+  const NonlinearRun& large = r.runs[1];
+  ASSERT_TRUE(large.ok) << large.message;
+  EXPECT_TRUE(large.refined) << r.summary;
+  EXPECT_GT(large.growth_rate, large.linearised_schedule_growth + 1e-3) << r.summary;
+  EXPECT_LE(large.evaluations, 150);
+  EXPECT_LE(large.schedule.period, 0.5 * r.linearised.horizon * (1 + 1e-12));
+  const NonlinearRun& tiny = r.runs[0];
+  EXPECT_GE(tiny.growth_rate, tiny.linearised_schedule_growth);
+  EXPECT_LT(tiny.growth_rate, r.linearised.growth_rate + 1e-2) << r.summary;
+  // Without refinement the runs keep the linearisation's schedule.
+  const NonlinearFalsifyReport plain = FalsifyNonlinear(Cubic(my.A, -0.1), my.space, Options({1.0}));
+  EXPECT_FALSE(plain.runs[0].refined);
+  EXPECT_NEAR(plain.runs[0].growth_rate, large.linearised_schedule_growth, 1e-9);
+  EXPECT_EQ(plain.runs[0].schedule.period, r.linearised.schedule.period);
+  o.refine_evaluations = -1;
+  EXPECT_THROW(FalsifyNonlinear(Cubic(my.A, -0.1), my.space, o), InputError);
+}
+
 // The lesson's table is certified at every rate with a constant P, so no
 // schedule within |rho'| <= 0.9 may make its nonlinear loop grow (the cubic
 // term stiffens the spring; saturation at |u| = 8 only acts at large x).
@@ -96,8 +131,10 @@ TEST(NonlinearFalsifierTest, LessonLoopAtItsCertifiedRateIsNotFalsified) {
   const ScheduleSpace space = ScheduleSpace::FromParameters(lesson::LessonParameters(0.9, {0.0, 1.0}), 0.9);
   NonlinearFalsifyOptions o;
   o.amplitudes = {1e-6, 1.0, 5.0};
+  // Seed 3 also optimises the schedule on the nonlinear loop itself.
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     o.search.seed = seed;
+    o.refine_evaluations = seed == 3u ? 60 : 0;
     const NonlinearFalsifyReport r = FalsifyNonlinear(loop, space, o);
     EXPECT_FALSE(r.found) << seed << ": " << r.summary;
     ASSERT_EQ(r.runs.size(), 3u);
