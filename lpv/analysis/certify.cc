@@ -188,7 +188,7 @@ CertifyReport Certify(const MatrixFunction& A, const ParameterSet& parameters, L
   if (A.rows() != A.cols() || A.rows() < 1) ThrowInputError("certify", "A", "must be square and non-empty");
   CertifyReport report;
   report.lyapunov = options.lyapunov;
-  for (const Parameter& p : parameters.parameters()) report.parameter_names.push_back(p.name());
+  report.parameter_names = parameters.Names();
   const std::vector<std::vector<double>> axes = SampleAxes(parameters, A.Breakpoints(), options.min_axis_samples);
   report.axes = axes;
   report.frozen = AnalyseFrozen(A, axes, report.parameter_names, options.frozen);

@@ -560,8 +560,7 @@ L2GainReport L2Gain(const MatrixFunction& A, const MatrixFunction& B, const Matr
   options.Check();
   const Plant plant{A, B, C, D};
   CheckPlant(plant, parameters.size());
-  std::vector<std::string> names;
-  for (const Parameter& p : parameters.parameters()) names.push_back(p.name());
+  std::vector<std::string> names = parameters.Names();
   std::vector<MatrixFunctionPtr> all{Borrowed(A), Borrowed(B), Borrowed(C), Borrowed(D)};
   const std::vector<std::vector<double>> axes =
       SampleAxes(parameters, MergedBreakpoints(all, parameters.size()), options.min_axis_samples);

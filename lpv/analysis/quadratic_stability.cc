@@ -28,9 +28,7 @@ std::string PointText(const std::vector<std::string>& names, const Eigen::Vector
 }
 
 std::vector<std::string> ParameterNames(const ParameterSet& parameters) {
-  std::vector<std::string> names;
-  for (const Parameter& p : parameters.parameters()) names.push_back(p.name());
-  return names;
+  return parameters.Names();
 }
 
 Eigen::VectorXd NominalOrEmpty(const ParameterSet& parameters) {

@@ -67,8 +67,7 @@ int RunCertify(const Args& args) {
     const GainTable table = GainTable::FromJson(table_bytes, *table_path);
     const MatrixFunctionPtr closed = ClosedLoopFunction(problem.model, table, path);
     report = Certify(*closed, problem.model.parameters(), *solver, setup.options);
-    std::vector<std::string> names;
-    for (const Parameter& p : problem.model.parameters().parameters()) names.push_back(p.name());
+    const std::vector<std::string> names = problem.model.parameters().Names();
     const std::size_t d = problem.model.parameters().size();
     margins = AnalyseTableMargins(*MakeFunction(problem.model.a(), d), *MakeFunction(problem.model.bu(), d),
                                   *GainFunction(table), report.axes, names, setup.options.frozen);

@@ -56,9 +56,7 @@ ValidateArgs ParseValidateArgs(const Args& args) {
 }
 
 std::vector<std::string> ParameterNames(const LpvModel& model) {
-  std::vector<std::string> names;
-  for (const Parameter& p : model.parameters().parameters()) names.push_back(p.name());
-  return names;
+  return model.parameters().Names();
 }
 
 Json RateJson(const RateBound& rate) {

@@ -198,13 +198,7 @@ FalsifyReport Falsify(const MatrixFunction& A, const ScheduleSpace& space, const
     Eigen::Map<Eigen::MatrixXd>(jac, n, n) = A.Evaluate(SegmentPoint(pieces[current], t));
   };
   const OdeResult sim = SolveOde(system, x0, times, options.cvode);
-  report.states.resize(static_cast<Eigen::Index>(sim.states.size()), n + 2);
-  for (std::size_t k = 0; k < sim.states.size(); ++k) {
-    const auto kk = static_cast<Eigen::Index>(k);
-    report.states(kk, 0) = times[k];
-    report.states(kk, 1) = sim.states[k].norm();
-    report.states.row(kk).tail(n) = sim.states[k].transpose();
-  }
+  report.states = sim.Table(times);
   // Over whole periods (|x| oscillates within one when multipliers are complex).
   double t_end = times[sim.states.size() - 1];
   std::size_t k_end = sim.states.size() - 1;

@@ -88,15 +88,7 @@ NonlinearRun SimulateRun(const NonlinearLoop& loop, const PeriodicSchedule& sche
     run.message = sim.message.empty() ? ToString(sim.status) : sim.message;
   }
   run.linearised_schedule_growth = run.growth_rate;
-  if (states != nullptr) {
-    states->resize(static_cast<Eigen::Index>(sim.states.size()), n + 2);
-    for (std::size_t k = 0; k < sim.states.size(); ++k) {
-      const auto kk = static_cast<Eigen::Index>(k);
-      (*states)(kk, 0) = times[k];
-      (*states)(kk, 1) = sim.states[k].norm();
-      states->row(kk).tail(n) = sim.states[k].transpose();
-    }
-  }
+  if (states != nullptr) *states = sim.Table(times);
   return run;
 }
 

@@ -143,6 +143,12 @@ class ParameterSet {
   bool empty() const { return parameters_.empty(); }
   const Parameter& operator[](std::size_t i) const { return parameters_[i]; }
   const std::vector<Parameter>& parameters() const { return parameters_; }
+  /// The parameters' names, in order.
+  std::vector<std::string> Names() const {
+    std::vector<std::string> names;
+    for (const Parameter& p : parameters_) names.push_back(p.name());
+    return names;
+  }
   /// Index of the parameter called `name`, or -1.
   int IndexOf(const std::string& name) const;
   /// The parameter called `name`; throws InputError (source "parameter set")

@@ -357,8 +357,7 @@ ParameterMatrix ProblemReader::ReadAffine(const Json& j, const std::string& fiel
   std::vector<PolynomialTerm> terms;
   std::map<std::vector<int>, std::string> seen;
   std::string first_field;
-  std::vector<std::string> names;
-  for (const Parameter& p : parameters.parameters()) names.push_back(p.name());
+  const std::vector<std::string> names = parameters.Names();
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string term_field = field + "." + it.key();
     std::vector<int> exponents = ParseMonomial(it.key(), term_field, parameters);

@@ -41,6 +41,21 @@ struct OdeResult {
   std::vector<Eigen::VectorXd> states;
   long steps = 0;       ///< internal steps taken in all
   std::string message;  ///< CVODE's message on failure
+
+  /// Rows [t, |y|_2, y...] for the states reached, t from `times` (the
+  /// times of the SolveOde call: at least states.size() entries).
+  Eigen::MatrixXd Table(const std::vector<double>& times) const {
+    const auto rows = static_cast<Eigen::Index>(states.size());
+    const Eigen::Index n = rows > 0 ? states.front().size() : 0;
+    Eigen::MatrixXd table(rows, n + 2);
+    for (Eigen::Index k = 0; k < rows; ++k) {
+      const Eigen::VectorXd& y = states[static_cast<std::size_t>(k)];
+      table(k, 0) = times[static_cast<std::size_t>(k)];
+      table(k, 1) = y.norm();
+      table.row(k).tail(n) = y.transpose();
+    }
+    return table;
+  }
 };
 
 /// Integrates from (times[0], y0) through every later entry of `times`

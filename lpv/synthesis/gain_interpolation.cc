@@ -156,8 +156,7 @@ InterpolationReport InterpolateTable(const LpvModel& model, const GainTable& tab
     K.push_back(node.K);
     report.largest_gain_given = std::max(report.largest_gain_given, SpectralNorm(node.K));
   }
-  std::vector<std::string> names;
-  for (const Parameter& p : parameters.parameters()) names.push_back(p.name());
+  const std::vector<std::string> names = parameters.Names();
   LyapunovLmiOptions lmi_options;
   lmi_options.decay_rate = options.decay_rate;
   lmi_options.condition_bound = options.condition_bound;

@@ -117,11 +117,7 @@ L2SynthesisLmi BuildL2SynthesisLmi(const MatrixFunction& A, const MatrixFunction
         ThrowInputError(kSource, "rate_vertices", "each must have " + std::to_string(basis.dims()) + " finite entries");
       }
       const Eigen::VectorXd rate = basis.RateDerivatives(rho, v);
-      LmiExpression S = a * Y + Y * a.transpose() - BW - BW.Transposed() + (2.0 * options.decay_rate) * Y;
-      for (std::size_t k = 0; k < basis.size(); ++k) {
-        const double r = rate(static_cast<Eigen::Index>(k));
-        if (r != 0.0) S -= r * problem.Var(lmi.Y[k]);
-      }
+      const LmiExpression S = YFormLyapunovBlock(problem, a, Y, BW, options.decay_rate, rate, lmi.Y);
       const LmiExpression H = LmiExpression::Block({{S, LmiExpression::Constant(b), Z.Transposed()},
                                                     {LmiExpression::Constant(b.transpose()), gamma_term(mw),
                                                      LmiExpression::Constant(d.transpose())},

@@ -115,12 +115,7 @@ StateFeedbackLmi BuildStateFeedbackLmi(const MatrixFunction& A, const MatrixFunc
         ThrowInputError(kSource, "rate_vertices", "each must have " + std::to_string(basis.dims()) + " finite entries");
       }
       const Eigen::VectorXd rate = basis.RateDerivatives(rho, v);
-      LmiExpression inner = a * Y + Y * a.transpose() - BW - BW.Transposed() + (2.0 * options.decay_rate) * Y;
-      for (std::size_t k = 0; k < basis.size(); ++k) {
-        const double r = rate(static_cast<Eigen::Index>(k));
-        if (r != 0.0) inner -= r * problem.Var(lmi.Y[k]);
-      }
-      LmiExpression N = -inner;
+      LmiExpression N = -YFormLyapunovBlock(problem, a, Y, BW, options.decay_rate, rate, lmi.Y);
       if (margin) N -= problem.Scaled(lmi.t, I);
       const std::string name = "synthesis at " + label + (v.size() > 0 ? ", " + RateLabel(v) : "");
       problem.AddLmi(name, N, margin ? 0.0 : 1.0, constant && samples.size() == 1 ? LmiRole::kRequired : role);
@@ -130,6 +125,17 @@ StateFeedbackLmi BuildStateFeedbackLmi(const MatrixFunction& A, const MatrixFunc
     AddMarginObjective(problem, lmi.t, 2.0 * largest + 2.0 * options.decay_rate + 1.0);
   }
   return lmi;
+}
+
+LmiExpression YFormLyapunovBlock(const LmiProblem& problem, const Eigen::MatrixXd& a, const LmiExpression& Y,
+                                 const LmiExpression& BW, double decay, const Eigen::VectorXd& rate,
+                                 const std::vector<VariableId>& Y_terms) {
+  LmiExpression S = a * Y + Y * a.transpose() - BW - BW.Transposed() + (2.0 * decay) * Y;
+  for (std::size_t k = 0; k < Y_terms.size(); ++k) {
+    const double r = rate(static_cast<Eigen::Index>(k));
+    if (r != 0.0) S -= r * problem.Var(Y_terms[k]);
+  }
+  return S;
 }
 
 }  // namespace lpv

@@ -76,6 +76,17 @@ StateFeedbackLmi BuildStateFeedbackLmi(const MatrixFunction& A, const MatrixFunc
                                        const LyapunovLmiOptions& options = {}, double effort_bound = 1e3,
                                        const PoleRegion& region = {});
 
+/// The Y-form Lyapunov block at one sample and rate vertex,
+///   S = A Y + Y A' - BW - BW' + 2 decay Y - sum_k rate_k Y_k,
+/// with Y = Y(rho) and BW = Bu(rho) W(rho) already formed at the sample,
+/// `a` = A(rho) (n x n), rate = basis.RateDerivatives(rho, v) and Y_terms
+/// the basis' Y_k (one per entry of rate). Shared by the stability and the
+/// bounded-real synthesis LMIs. Sizes are the caller's (InputError from the
+/// expression algebra when they differ).
+LmiExpression YFormLyapunovBlock(const LmiProblem& problem, const Eigen::MatrixXd& a, const LmiExpression& Y,
+                                 const LmiExpression& BW, double decay, const Eigen::VectorXd& rate,
+                                 const std::vector<VariableId>& Y_terms);
+
 }  // namespace lpv
 
 #endif  // LPV_SYNTHESIS_STATE_FEEDBACK_LMI_H_

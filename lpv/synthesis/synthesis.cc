@@ -208,8 +208,7 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
   report.node_axes = SampleAxes(parameters, MergedBreakpoints(shaping, d), options.min_axis_samples);
   report.l2.requested = options.l2;
   report.nodes = ProductPoints(report.node_axes);
-  std::vector<std::string> names;
-  for (const Parameter& p : parameters.parameters()) names.push_back(p.name());
+  const std::vector<std::string> names = parameters.Names();
 
   LyapunovLmiOptions lmi_options;
   lmi_options.decay_rate = options.decay_rate;
