@@ -33,6 +33,7 @@
 #include <memory>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "lpv/analysis/closed_loop.h"
@@ -41,6 +42,8 @@
 #include "lpv/analysis/certify_json.h"
 #include "lpv/falsify/falsifier.h"
 #include "lpv/falsify/nonlinear_falsifier.h"
+#include "lpv/falsify/nonlinear_problem_file.h"
+#include "lpv/core/input_file.h"
 #include "lpv/model/problem_file.h"
 #include "lpv/schedule/gain_table.h"
 #include "lpv/sim/csv_writer.h"
@@ -56,7 +59,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: lpv falsify FILE|lesson [--table T.json] [--rate NU] [--horizon T] [--waypoints K] [--starts N] [--seed S] "
-    "[--csv FILE] [--json]; lesson also [--amplitudes A1,A2,...] [--refine N]";
+    "[--csv FILE] [--json]; lesson and lpv-nonlinear/1 files also [--amplitudes A1,A2,...] [--refine N]";
 
 nlohmann::ordered_json Rows(const Eigen::MatrixXd& m) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -68,27 +71,14 @@ nlohmann::ordered_json Rows(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-// `lpv falsify lesson ...`.
-int RunFalsifyLesson(const ParsedOptions& parsed, FalsifyOptions search) {
-  NonlinearFalsifyOptions options;
-  if (std::isnan(search.rate)) search.rate = lesson::kScheduleRateLimit;
-  options.search = search;
-  if (const auto text = parsed.Text("--amplitudes")) options.amplitudes = ParseNumberList("falsify lesson", "--amplitudes", *text);
-  options.refine_evaluations = static_cast<int>(parsed.Integer("--refine", 0, 100000).value_or(0));
-  std::shared_ptr<const GainTable> table;
-  std::string subject = "the lesson's table";
-  if (const auto path = parsed.Text("--table")) {
-    table = std::make_shared<const GainTable>(GainTable::Load(*path));
-    subject = "table '" + *path + "'";
-  } else {
-    table = std::make_shared<const GainTable>(lesson::MakeLessonGainTable(lesson::DefaultLessonNodes()));
-  }
-  const NonlinearLoop loop = lesson::LessonNonlinearLoop(table);
-  const ScheduleSpace space = ScheduleSpace::FromParameters(lesson::LessonParameters(search.rate, {0.0, 1.0}), search.rate);
-  const NonlinearFalsifyReport r = FalsifyNonlinear(loop, space, options);
+// Prints a nonlinear falsification (the lesson's loop or a file's): --csv,
+// --json or one line.
+int ReportNonlinear(const ParsedOptions& parsed, const NonlinearFalsifyReport& r, double rate,
+                    const std::string& title, const std::vector<std::string>& state_names) {
   if (const auto csv = parsed.Text("--csv")) {
     CsvTable out;
-    out.header = {"t", "norm_x", "position", "rate"};
+    out.header = {"t", "norm_x"};
+    out.header.insert(out.header.end(), state_names.begin(), state_names.end());
     out.rows = r.states;
     WriteCsvFile(*csv, out, 15);
   }
@@ -116,14 +106,51 @@ int RunFalsifyLesson(const ParsedOptions& parsed, FalsifyOptions search) {
     j["schedule"] = {{"period", r.schedule.period}, {"waypoints", sw}, {"dwells", r.schedule.dwells}};
     j["trajectory"] = Rows(r.trajectory.rows() > 0 ? r.trajectory : lin.trajectory);
     j["horizon"] = lin.horizon;
-    j["rate"] = search.rate;
+    j["rate"] = NumberOrNull(rate);
     j["seconds"] = r.seconds;
     j["summary"] = r.summary;
     std::cout << j.dump() << "\n";
     return 0;
   }
-  std::cout << "falsify lesson (" << subject << ", |rho'| <= " << search.rate << "): " << r.summary << "\n";
+  std::cout << title << ": " << r.summary << "\n";
   return 0;
+}
+
+NonlinearFalsifyOptions NonlinearOptions(const ParsedOptions& parsed, const FalsifyOptions& search) {
+  NonlinearFalsifyOptions options;
+  options.search = search;
+  if (const auto text = parsed.Text("--amplitudes")) options.amplitudes = ParseNumberList("falsify", "--amplitudes", *text);
+  options.refine_evaluations = static_cast<int>(parsed.Integer("--refine", 0, 100000).value_or(0));
+  return options;
+}
+
+// `lpv falsify lesson ...`.
+int RunFalsifyLesson(const ParsedOptions& parsed, FalsifyOptions search) {
+  if (std::isnan(search.rate)) search.rate = lesson::kScheduleRateLimit;
+  const NonlinearFalsifyOptions options = NonlinearOptions(parsed, search);
+  std::shared_ptr<const GainTable> table;
+  std::string subject = "the lesson's table";
+  if (const auto path = parsed.Text("--table")) {
+    table = std::make_shared<const GainTable>(GainTable::Load(*path));
+    subject = "table '" + *path + "'";
+  } else {
+    table = std::make_shared<const GainTable>(lesson::MakeLessonGainTable(lesson::DefaultLessonNodes()));
+  }
+  const NonlinearLoop loop = lesson::LessonNonlinearLoop(table);
+  const ScheduleSpace space = ScheduleSpace::FromParameters(lesson::LessonParameters(search.rate, {0.0, 1.0}), search.rate);
+  const NonlinearFalsifyReport r = FalsifyNonlinear(loop, space, options);
+  std::ostringstream title;
+  title << "falsify lesson (" << subject << ", |rho'| <= " << search.rate << ")";
+  return ReportNonlinear(parsed, r, search.rate, title.str(), {"position", "rate"});
+}
+
+// `lpv falsify FILE ...` for an lpv-nonlinear/1 file.
+int RunFalsifyNonlinearFile(const ParsedOptions& parsed, const NonlinearProblem& problem, const FalsifyOptions& search) {
+  if (parsed.Has("--table")) throw UsageError{"--table applies to lpv-problem/1 files and 'lesson'\n" + std::string(kUsage)};
+  const NonlinearFalsifyOptions options = NonlinearOptions(parsed, search);
+  const ScheduleSpace space = ScheduleSpace::FromParameters(problem.parameters, search.rate);
+  const NonlinearFalsifyReport r = FalsifyNonlinear(problem.Loop(), space, options);
+  return ReportNonlinear(parsed, r, search.rate, "falsify '" + problem.name + "' (nonlinear)", problem.states);
 }
 
 }  // namespace
@@ -142,10 +169,13 @@ int RunFalsify(const Args& args) {
   options.seed = static_cast<std::uint64_t>(parsed.Integer("--seed", 0, 1L << 53).value_or(1));
   const std::string file = parsed.positional()[0];
   if (file == "lesson") return RunFalsifyLesson(parsed, options);
+  const std::string text = ReadInputFile(file, "problem file");
+  if (IsNonlinearProblemText(text)) return RunFalsifyNonlinearFile(parsed, ParseNonlinearProblem(text, file), options);
   if (parsed.Has("--amplitudes") || parsed.Has("--refine")) {
-    throw UsageError{"--amplitudes and --refine apply to 'lesson' (a nonlinear loop) only\n" + std::string(kUsage)};
+    throw UsageError{"--amplitudes and --refine apply to nonlinear loops ('lesson', lpv-nonlinear/1 files) only\n" +
+                     std::string(kUsage)};
   }
-  const LpvProblem problem = LoadProblemFile(file);
+  const LpvProblem problem = ParseProblem(text, file);
   std::string subject = problem.model.name();
   FalsifyReport r;
   if (const auto table_path = parsed.Text("--table")) {

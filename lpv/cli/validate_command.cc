@@ -13,6 +13,10 @@
 //   "form": {"A": "constant" | "polynomial" | "polytopic" | "gridded", ...},
 //   "matrices": {"A": {"form", "rows", "cols", and "terms" (monomials),
 //                      "degree", "vertices" or "grid_points" by form}, ...}.
+// An lpv-nonlinear/1 file (lpv/falsify/nonlinear_problem_file.h) prints its
+// states, parameters, f and the linearisation at the nominal point (--json:
+// "valid", "format", "name", "parameters", "states", "f",
+// "linearisation_at_nominal").
 // A malformed file throws lpv::InputError (exit status 2, message on stderr).
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -22,6 +26,8 @@
 
 #include "lpv/cli/commands.h"
 #include "lpv/core/error.h"
+#include "lpv/core/input_file.h"
+#include "lpv/falsify/nonlinear_problem_file.h"
 #include "lpv/model/problem_file.h"
 
 namespace lpv::cli {
@@ -223,9 +229,41 @@ void PrintText(const LpvProblem& problem, std::ostream& out) {
 
 }  // namespace
 
+// An lpv-nonlinear/1 file: its parameters, states, f and linearisation at
+// the nominal point.
+int ValidateNonlinear(const NonlinearProblem& p, bool json) {
+  const Eigen::MatrixXd a = p.linearisation->Evaluate(p.parameters.empty() ? Eigen::VectorXd() : p.parameters.Nominal());
+  std::vector<std::string> f;
+  std::vector<std::string> variables = p.states;
+  for (const std::string& q : p.parameters.Names()) variables.push_back(q);
+  for (const Expression& e : p.f) f.push_back(e.ToString(variables));
+  if (json) {
+    nlohmann::ordered_json j;
+    j["valid"] = true;
+    j["format"] = "lpv-nonlinear/1";
+    j["name"] = p.name;
+    j["parameters"] = p.parameters.Names();
+    j["states"] = p.states;
+    j["f"] = f;
+    std::vector<std::vector<double>> rows;
+    for (Eigen::Index r = 0; r < a.rows(); ++r) {
+      rows.emplace_back();
+      for (Eigen::Index c = 0; c < a.cols(); ++c) rows.back().push_back(a(r, c));
+    }
+    j["linearisation_at_nominal"] = rows;
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::cout << "valid lpv-nonlinear/1 '" << p.name << "': " << p.states.size() << " states, " << p.parameters.size()
+            << " parameters; x' = f(x, rho) with f(0, rho) = 0; linearisation at the nominal point:\n" << a << "\n";
+  return 0;
+}
+
 int RunValidate(const Args& args) {
   const ValidateArgs parsed = ParseValidateArgs(args);
-  const LpvProblem problem = LoadProblemFile(parsed.path);
+  const std::string text = ReadInputFile(parsed.path, "problem file");
+  if (IsNonlinearProblemText(text)) return ValidateNonlinear(ParseNonlinearProblem(text, parsed.path), parsed.json);
+  const LpvProblem problem = ParseProblem(text, parsed.path);
   if (parsed.json) {
     PrintJson(problem, std::cout);
   } else {

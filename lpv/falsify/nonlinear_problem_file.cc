@@ -1,0 +1,225 @@
+#include "lpv/falsify/nonlinear_problem_file.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+
+#include "lpv/analysis/expression_function.h"
+#include "lpv/core/error.h"
+#include "lpv/core/input_file.h"
+#include "lpv/model/problem_file.h"
+
+namespace lpv {
+
+namespace {
+
+using Json = nlohmann::json;
+constexpr const char* kFormat = "lpv-nonlinear/1";
+
+// df/dx(0, rho) of expressions over (x, rho), with its derivatives in rho
+// and interval bounds over cells (|F|_2 <= the Frobenius norm of the
+// entries' magnitudes).
+class JacobianAtOrigin final : public MatrixFunction {
+ public:
+  JacobianAtOrigin(const std::vector<Expression>& f, std::size_t states, std::size_t dims)
+      : n_(states), d_(dims) {
+    for (std::size_t i = 0; i < n_; ++i) {
+      for (std::size_t j = 0; j < n_; ++j) {
+        const Expression e = f[i].Derivative(j);
+        value_.push_back(e);
+        for (std::size_t k = 0; k < d_; ++k) {
+          const Expression ek = e.Derivative(n_ + k);
+          slope_.push_back(ek);
+          for (std::size_t l = 0; l < d_; ++l) curvature_.push_back(ek.Derivative(n_ + l));
+        }
+      }
+    }
+  }
+  Eigen::Index rows() const override { return static_cast<Eigen::Index>(n_); }
+  Eigen::Index cols() const override { return static_cast<Eigen::Index>(n_); }
+  std::size_t dims() const override { return d_; }
+  Eigen::MatrixXd Evaluate(const Eigen::VectorXd& rho) const override {
+    return Entries(rho, [&](std::size_t e) -> const Expression& { return value_[e]; });
+  }
+  Eigen::MatrixXd Derivative(const Eigen::VectorXd& rho, std::size_t i) const override {
+    if (i >= d_) throw std::invalid_argument("nonlinear problem linearisation: derivative index out of range");
+    return Entries(rho, [&](std::size_t e) -> const Expression& { return slope_[e * d_ + i]; });
+  }
+  CellBound Bound(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const override {
+    CheckSize(lo);
+    CheckSize(hi);
+    std::vector<Interval> box(n_ + d_, Interval::Point(0.0));
+    for (std::size_t k = 0; k < d_; ++k) {
+      const auto kk = static_cast<Eigen::Index>(k);
+      if (!(lo(kk) <= hi(kk))) throw std::invalid_argument("nonlinear problem linearisation: lo > hi");
+      box[n_ + k] = Interval::Of(lo(kk), hi(kk));
+    }
+    CellBound b;
+    b.value = Magnitudes(box, value_, 0, 1);
+    b.slope.resize(d_);
+    for (std::size_t k = 0; k < d_; ++k) b.slope[k] = Magnitudes(box, slope_, k, d_);
+    b.curvature.resize(d_ * d_);
+    for (std::size_t k = 0; k < d_ * d_; ++k) b.curvature[k] = Magnitudes(box, curvature_, k, d_ * d_);
+    return b;
+  }
+  std::vector<std::vector<double>> Breakpoints() const override { return std::vector<std::vector<double>>(d_); }
+
+ private:
+  void CheckSize(const Eigen::VectorXd& rho) const {
+    if (static_cast<std::size_t>(rho.size()) != d_) {
+      throw std::invalid_argument("nonlinear problem linearisation: rho has " + std::to_string(rho.size()) +
+                                  " entries, expected " + std::to_string(d_));
+    }
+  }
+  template <class Pick>
+  Eigen::MatrixXd Entries(const Eigen::VectorXd& rho, Pick pick) const {
+    CheckSize(rho);
+    std::vector<double> point(n_ + d_, 0.0);
+    for (std::size_t k = 0; k < d_; ++k) point[n_ + k] = rho(static_cast<Eigen::Index>(k));
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(n_), static_cast<Eigen::Index>(n_));
+    for (std::size_t i = 0; i < n_; ++i) {
+      for (std::size_t j = 0; j < n_; ++j) {
+        m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = pick(i * n_ + j).Evaluate(point);
+      }
+    }
+    return m;
+  }
+  // sqrt(sum over entries e of |enclosure of list[e * stride + offset]|^2).
+  double Magnitudes(const std::vector<Interval>& box, const std::vector<Expression>& list, std::size_t offset,
+                    std::size_t stride) const {
+    double sum = 0.0;
+    for (std::size_t e = 0; e < n_ * n_; ++e) {
+      const Interval r = list[e * stride + offset].Enclose(box);
+      if (!r.defined()) return kUndefinedBound;
+      sum += r.Magnitude() * r.Magnitude();
+    }
+    const double b = std::sqrt(sum);
+    return std::isfinite(b) ? std::min(b, kUndefinedBound) : kUndefinedBound;
+  }
+
+  std::size_t n_, d_;
+  std::vector<Expression> value_;      // n x n
+  std::vector<Expression> slope_;      // (n x n) x d
+  std::vector<Expression> curvature_;  // (n x n) x d x d
+};
+
+Json Parse(const std::string& text, const std::string& source) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    ThrowInputError(source, "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+}  // namespace
+
+bool IsNonlinearProblemText(const std::string& json_text) {
+  const Json doc = Json::parse(json_text, nullptr, false);
+  return doc.is_object() && doc.contains("format") && doc["format"].is_string() &&
+         doc["format"].get<std::string>() == kFormat;
+}
+
+NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::string& source) {
+  const Json doc = Parse(json_text, source);
+  if (!doc.is_object()) ThrowInputError(source, "", "expected a JSON object at the top level");
+  static const std::set<std::string> allowed{"format", "name", "parameters", "states", "f", "reference"};
+  for (auto it = doc.begin(); it != doc.end(); ++it) {
+    if (allowed.count(it.key()) == 0) {
+      ThrowInputError(source, it.key(), "unknown key (allowed: format, name, parameters, states, f, reference)");
+    }
+  }
+  if (!doc.contains("format") || !doc["format"].is_string() || doc["format"].get<std::string>() != kFormat) {
+    ThrowInputError(source, "format", "expected \"lpv-nonlinear/1\"");
+  }
+  NonlinearProblem p;
+  p.source = source;
+  p.name = source;
+  if (doc.contains("name")) {
+    if (!doc["name"].is_string()) ThrowInputError(source, "name", "must be a string");
+    p.name = doc["name"].get<std::string>();
+  }
+  if (doc.contains("reference")) {
+    if (!doc["reference"].is_object()) ThrowInputError(source, "reference", "must be a JSON object");
+    p.reference = doc["reference"].dump();
+  }
+  // The parameters by the lpv-problem/1 rules (same messages and fields).
+  if (doc.contains("parameters")) {
+    const Json shell{{"format", "lpv-problem/1"}, {"parameters", doc["parameters"]}, {"A", Json::array({Json::array({0})})}};
+    p.parameters = ParseProblem(shell.dump(), source).model.parameters();
+  }
+  for (const Parameter& q : p.parameters.parameters()) {
+    if (!std::isfinite(q.min()) || !std::isfinite(q.max())) {
+      ThrowInputError(source, "parameters", "parameter '" + q.name() + "' needs a finite range");
+    }
+  }
+  if (!doc.contains("states") || !doc["states"].is_array() || doc["states"].empty()) {
+    ThrowInputError(source, "states", "a non-empty array of state names is required");
+  }
+  std::set<std::string> names;
+  for (const std::string& q : p.parameters.Names()) names.insert(q);
+  for (std::size_t i = 0; i < doc["states"].size(); ++i) {
+    const std::string field = "states[" + std::to_string(i) + "]";
+    if (!doc["states"][i].is_string()) ThrowInputError(source, field, "must be a string");
+    const std::string s = doc["states"][i].get<std::string>();
+    if (s.empty()) ThrowInputError(source, field, "empty name");
+    if (!names.insert(s).second) ThrowInputError(source, field, "duplicate name (of a state or a parameter)", s);
+    p.states.push_back(s);
+  }
+  if (!doc.contains("f") || !doc["f"].is_array() || doc["f"].size() != p.states.size()) {
+    ThrowInputError(source, "f", "an array of " + std::to_string(p.states.size()) + " expressions (one per state) is required");
+  }
+  std::vector<std::string> variables = p.states;
+  for (const std::string& q : p.parameters.Names()) variables.push_back(q);
+  for (std::size_t i = 0; i < p.states.size(); ++i) {
+    const std::string field = "f[" + std::to_string(i) + "]";
+    if (!doc["f"][i].is_string()) ThrowInputError(source, field, "must be a string (an expression)");
+    p.f.push_back(Expression::Parse(doc["f"][i].get<std::string>(), variables, source, field));
+  }
+  // Deviation coordinates: f(0, rho) = 0 on a 5-point grid per axis.
+  const std::size_t n = p.states.size(), d = p.parameters.size();
+  std::vector<std::size_t> index(d, 0);
+  while (true) {
+    std::vector<double> point(n + d, 0.0);
+    for (std::size_t k = 0; k < d; ++k) {
+      const Parameter& q = p.parameters[k];
+      point[n + k] = q.min() + (q.max() - q.min()) * static_cast<double>(index[k]) / 4.0;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v = p.f[i].Evaluate(point);
+      if (!(std::abs(v) <= 1e-12)) {
+        ThrowInputError(source, "f[" + std::to_string(i) + "]",
+                        "must vanish at x = 0 (deviation coordinates), is " + FormatNumber(v) + " there");
+      }
+    }
+    std::size_t k = 0;
+    for (; k < d; ++k) {
+      if (++index[k] <= 4) break;
+      index[k] = 0;
+    }
+    if (k == d) break;
+  }
+  p.linearisation = std::make_shared<JacobianAtOrigin>(p.f, n, d);
+  return p;
+}
+
+NonlinearProblem LoadNonlinearProblemFile(const std::string& path) {
+  return ParseNonlinearProblem(ReadInputFile(path, "nonlinear problem file"), path);
+}
+
+NonlinearLoop NonlinearProblem::Loop() const {
+  NonlinearLoop loop;
+  loop.states = states.size();
+  loop.linearisation = linearisation;
+  const std::vector<Expression> fs = f;
+  const std::size_t n = states.size();
+  loop.rhs = [fs, n](const Eigen::VectorXd& rho, const double* x, double* xdot) {
+    std::vector<double> point(n + static_cast<std::size_t>(rho.size()));
+    for (std::size_t i = 0; i < n; ++i) point[i] = x[i];
+    for (Eigen::Index k = 0; k < rho.size(); ++k) point[n + static_cast<std::size_t>(k)] = rho(k);
+    for (std::size_t i = 0; i < n; ++i) xdot[i] = fs[i].Evaluate(point);
+  };
+  return loop;
+}
+
+}  // namespace lpv

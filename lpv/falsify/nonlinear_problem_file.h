@@ -1,0 +1,66 @@
+// Nonlinear scheduled loops from files (issue 5): the `lpv-nonlinear/1`
+// format, for `lpv falsify FILE` and lpv::FalsifyNonlinear.
+//
+//   {"format": "lpv-nonlinear/1",
+//    "name": "...",                       (optional)
+//    "parameters": [...],                 (as in lpv-problem/1: name, min,
+//                                          max, nominal, rate, units)
+//    "states": ["x1", "x2", ...],         (names used in f)
+//    "f": ["x2", "-(2 + k) * x1 - x2 - 0.1 * x1^3", ...],
+//    "reference": {...}}                  (optional, free-form)
+//
+// f_i(x, rho) is the right-hand side of x_i' in deviation coordinates: f(0,
+// rho) = 0 for every rho of the box (checked on a grid at load and again by
+// the falsifier at its waypoints). Expressions use the states' and the
+// parameters' names and the grammar of lpv/core/expression.h. The
+// linearisation df/dx(0, rho) is formed symbolically (with derivatives and
+// interval bounds over the box), so the file holds only f. Parameters must
+// be a box (no polytope); their rate bounds are the schedule's.
+#ifndef LPV_FALSIFY_NONLINEAR_PROBLEM_FILE_H_
+#define LPV_FALSIFY_NONLINEAR_PROBLEM_FILE_H_
+
+#include <string>
+#include <vector>
+
+#include "lpv/analysis/matrix_function.h"
+#include "lpv/core/expression.h"
+#include "lpv/falsify/nonlinear_falsifier.h"
+#include "lpv/model/parameter.h"
+
+namespace lpv {
+
+struct NonlinearProblem {
+  std::string source;  ///< file path or the source given to the parser
+  std::string name;
+  std::string reference;  ///< the "reference" object as JSON text ("" if absent)
+  ParameterSet parameters;
+  std::vector<std::string> states;
+  /// f_i over the variables (states..., parameters...).
+  std::vector<Expression> f;
+  /// df/dx(0, rho): states x states over the parameters.
+  MatrixFunctionPtr linearisation;
+
+  /// The loop for FalsifyNonlinear (evaluates the expressions; allocation
+  /// free per call apart from the expression evaluator's own stack).
+  NonlinearLoop Loop() const;
+};
+
+/// Whether `json_text` declares "format": "lpv-nonlinear/1" (false for
+/// anything else, including text that is not JSON).
+bool IsNonlinearProblemText(const std::string& json_text);
+
+/// Parses and validates an lpv-nonlinear/1 document. Throws InputError
+/// (source `source`) for malformed JSON, unknown keys, a wrong format, bad
+/// parameters (the lpv-problem/1 rules), no or duplicate state names, a
+/// state name equal to a parameter's, f of another length than states, an
+/// expression that does not parse or uses an unknown name, or f(0, rho) != 0
+/// (more than 1e-12) at a point of the parameter grid checked (5 points per
+/// axis).
+NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::string& source);
+
+/// Reads `path` (ReadInputFile's errors) and parses it.
+NonlinearProblem LoadNonlinearProblemFile(const std::string& path);
+
+}  // namespace lpv
+
+#endif  // LPV_FALSIFY_NONLINEAR_PROBLEM_FILE_H_
