@@ -192,6 +192,7 @@ L2GainReport Run(const Plant& plant, const ParameterSet* parameters, const std::
   WholeSetCheckOptions whole_set = options.whole_set;
   whole_set.margin_fraction = 0.0;
   double slack = options.slack;
+  double failed_slack = 0.0;  // the last slack whose whole-set check failed (0: none)
   for (report.rounds = 1; report.rounds <= options.max_rounds; ++report.rounds) {
     const BrlLmi first = BuildBrl(plant, report.basis, report.samples, report.rate_vertices, -1.0, 0.0, names);
     const LmiSolution s1 = solver.Solve(first.problem, options.solve);
@@ -262,16 +263,19 @@ L2GainReport Run(const Plant& plant, const ParameterSet* parameters, const std::
       report.verdict = Verdict::kFeasible;
       report.guarantee = CertificateGuarantee::kWholeSetRefinement;
       report.gamma = gamma_c;
-      if (slack > options.slack) {
+      if (failed_slack > 0.0) {
         // The tenfold step overshot by up to 10x: bisect the slack (in log)
-        // between the last one that failed and this one, on the same samples.
-        double failed = slack / 10.0, works = slack;
+        // between the last one that failed and this one, on the same samples
+        // (when the last failure was at this slack too, with fewer samples:
+        // from a tenth of it).
+        double failed = failed_slack < slack ? failed_slack : slack / 10.0, works = slack;
         for (int step = 0; step < options.tighten_steps; ++step) {
           const double mid = std::sqrt(failed * works);
           const double gamma_m = std::max(0.0, report.gamma_lmi) * (1.0 + mid) + 1e-12;
           const BrlLmi tight = BuildBrl(plant, report.basis, report.samples, report.rate_vertices, gamma_m, p_cap, names);
           LmiSolution st = solver.Solve(tight.problem, options.solve);
           ++report.solves;
+          report.solver_status = st.status;
           bool ok = st.x.size() == tight.problem.num_scalars();
           const int tt = ok ? tight.problem.variable(tight.t).offset : 0;
           ok = ok && st.x(tt) > 0.0;
@@ -312,6 +316,7 @@ L2GainReport Run(const Plant& plant, const ParameterSet* parameters, const std::
     for (const Eigen::VectorXd& point : report.whole_set.violation_points) {
       if (!NearPoint(report.samples, point)) report.samples.push_back(point);
     }
+    failed_slack = slack;
     slack = std::min(10.0 * slack, 1.0);
   }
   report.rounds = std::min(report.rounds, options.max_rounds);

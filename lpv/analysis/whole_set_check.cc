@@ -87,7 +87,10 @@ double SecondOrderLowerBound(const MatrixFunction& f, const Eigen::MatrixXd& at_
   }
   if (!std::isfinite(remainder) || axes.size() > 10) return minus_inf;
   std::vector<Eigen::MatrixXd> step;  // r_i D_i, symmetrised
+  // Rounding of D_i itself (formed from terms that may cancel): of the order
+  // of eps times the slope bounds, which majorise those terms.
   double step_norms = 0.0;
+  for (std::size_t i : axes) step_norms += radius(static_cast<Eigen::Index>(i)) * bound.slope[i];
   for (std::size_t i : axes) {
     const Eigen::MatrixXd D = f.Derivative(centre, i);
     step.push_back(radius(static_cast<Eigen::Index>(i)) * 0.5 * (D + D.transpose()));

@@ -111,19 +111,23 @@ NonlinearRun RefineRun(const NonlinearLoop& loop, const ScheduleSpace& space, co
     if (diverged) return 0.0;  // done: the budget runs out without simulating
     ++evaluations;
     PeriodicSchedule s;
+    NonlinearRun r;
     try {
       s = param.Decode(z);
+      // One waypoint: a frozen schedule whatever its dwell (one piece).
+      if (K == 1) s = PeriodicSchedule::Make(space, s.waypoints, {0.5 * horizon});
+      // Periods within half the horizon (as the linearised search), and at
+      // least 1e-4 of it: a simulation restarts at every corner, so a period
+      // near 0 would cost without bound.
+      if (!(s.period <= 0.5 * horizon) || !(s.period >= 1e-4 * horizon)) {
+        return std::numeric_limits<double>::infinity();
+      }
+      r = SimulateRun(loop, s, horizon, start.amplitude, v, options.search.cvode, nullptr);
     } catch (const InputError&) {
       return std::numeric_limits<double>::infinity();
     }
-    // The same admissible set as the linearised search: periods within half
-    // the horizon, and not (almost) 0 with several waypoints.
-    if (!(s.period <= 0.5 * horizon) || (K > 1 && !(s.period > 1e-9 * horizon))) {
-      return std::numeric_limits<double>::infinity();
-    }
-    const NonlinearRun r = SimulateRun(loop, s, horizon, start.amplitude, v, options.search.cvode, nullptr);
     if (!r.ok) return std::numeric_limits<double>::infinity();
-    if (r.growth_rate > best.growth_rate) {
+    if (!best.ok || r.growth_rate > best.growth_rate) {
       best = r;
       best.refined = true;
     }

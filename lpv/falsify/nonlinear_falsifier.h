@@ -22,7 +22,8 @@
 // dwells (schedule_parametrisation.h; the same number of waypoints, the
 // same horizon, periods at most half of it), starting from the
 // linearisation's schedule, maximising the nonlinear growth from that
-// amplitude measured by CVODE. A schedule that makes the loop diverge ends
+// amplitude measured by CVODE (periods between 1e-4 and 1/2 of the
+// horizon; one waypoint: a frozen schedule). A schedule that makes the loop diverge ends
 // the search for that amplitude. The run keeps the better of the two
 // schedules, so refining never lowers a growth; at large amplitudes, where
 // the nonlinearity decides, the linearisation's worst schedule need not be

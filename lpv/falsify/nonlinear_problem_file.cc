@@ -148,6 +148,12 @@ NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::
     const Json shell{{"format", "lpv-problem/1"}, {"parameters", doc["parameters"]}, {"A", Json::array({Json::array({0})})}};
     p.parameters = ParseProblem(shell.dump(), source).model.parameters();
   }
+  if (p.parameters.empty()) {
+    ThrowInputError(source, "parameters", "at least one scheduling parameter is required (a loop without one is LTI)");
+  }
+  if (p.parameters.size() > 16) {
+    ThrowInputError(source, "parameters", "at most 16 parameters", std::to_string(p.parameters.size()));
+  }
   for (const Parameter& q : p.parameters.parameters()) {
     if (!std::isfinite(q.min()) || !std::isfinite(q.max())) {
       ThrowInputError(source, "parameters", "parameter '" + q.name() + "' needs a finite range");
@@ -176,14 +182,16 @@ NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::
     if (!doc["f"][i].is_string()) ThrowInputError(source, field, "must be a string (an expression)");
     p.f.push_back(Expression::Parse(doc["f"][i].get<std::string>(), variables, source, field));
   }
-  // Deviation coordinates: f(0, rho) = 0 on a 5-point grid per axis.
+  // Deviation coordinates: f(0, rho) = 0 on a grid of 5 points per axis (3
+  // beyond 4 parameters, 2 beyond 8).
   const std::size_t n = p.states.size(), d = p.parameters.size();
+  const std::size_t last = d <= 4 ? 4 : d <= 8 ? 2 : 1;
   std::vector<std::size_t> index(d, 0);
   while (true) {
     std::vector<double> point(n + d, 0.0);
     for (std::size_t k = 0; k < d; ++k) {
       const Parameter& q = p.parameters[k];
-      point[n + k] = q.min() + (q.max() - q.min()) * static_cast<double>(index[k]) / 4.0;
+      point[n + k] = q.min() + (q.max() - q.min()) * static_cast<double>(index[k]) / static_cast<double>(last);
     }
     for (std::size_t i = 0; i < n; ++i) {
       const double v = p.f[i].Evaluate(point);
@@ -194,7 +202,7 @@ NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::
     }
     std::size_t k = 0;
     for (; k < d; ++k) {
-      if (++index[k] <= 4) break;
+      if (++index[k] <= last) break;
       index[k] = 0;
     }
     if (k == d) break;

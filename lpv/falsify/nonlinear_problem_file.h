@@ -53,9 +53,12 @@ bool IsNonlinearProblemText(const std::string& json_text);
 /// (source `source`) for malformed JSON, unknown keys, a wrong format, bad
 /// parameters (the lpv-problem/1 rules), no or duplicate state names, a
 /// state name equal to a parameter's, f of another length than states, an
-/// expression that does not parse or uses an unknown name, or f(0, rho) != 0
-/// (more than 1e-12) at a point of the parameter grid checked (5 points per
-/// axis).
+/// expression that does not parse or uses an unknown name, no parameter or
+/// more than 16, or f(0, rho) != 0 (more than 1e-12, or undefined) at a
+/// point of the parameter grid checked (5 points per axis; 3 beyond 4
+/// parameters, 2 beyond 8). f is checked on that grid only: an f undefined
+/// between its points fails later, in the falsifier's checks or its
+/// simulations.
 NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::string& source);
 
 /// Reads `path` (ReadInputFile's errors) and parses it.

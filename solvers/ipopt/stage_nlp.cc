@@ -8,7 +8,6 @@
 namespace lpv::ipopt_internal {
 
 namespace {
-constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kInvSqrt2 = 0.7071067811865476;
 
 /// Writes smat(v) into the m x m matrix at out (column-major, leading dimension ld).

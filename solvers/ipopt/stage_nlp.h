@@ -87,9 +87,12 @@ struct StageResult {
 
 class StageNlp : public Ipopt::TNLP {
  public:
-  /// Holds `setup` by reference (it must outlive the NLP): a stage's data
-  /// are Sum_b SvecSize(m_b) x n doubles, and copying them per stage showed
-  /// as page faults and memmove in perf.
+  /// Holds `setup` by reference (it must outlive every call Ipopt makes on
+  /// this NLP; the IpoptApplication keeps its last TNLP alive until the next
+  /// OptimizeTNLP but calls none of its methods, so ReOptimizeTNLP must not
+  /// be used on it once the setup is gone): a stage's data are
+  /// Sum_b SvecSize(m_b) x n doubles, and copying them per stage showed as
+  /// page faults and memmove in perf.
   explicit StageNlp(const StageSetup& setup);
   const StageResult& result() const { return result_; }
 

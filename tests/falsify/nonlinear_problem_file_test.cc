@@ -115,6 +115,8 @@ TEST(NonlinearProblemFileTest, RejectsBadFiles) {
   EXPECT_THROW(ParseNonlinearProblem(R"({"format": "lpv-nonlinear/1", "parameters": [{"name": "k", "min": 2, "max": 1}], "states": ["x"], "f": ["-x"]})", "test"),
                InputError);
   EXPECT_THROW(ParseNonlinearProblem("{not json", "test"), InputError);
+  EXPECT_THROW(ParseNonlinearProblem(R"({"format": "lpv-nonlinear/1", "states": ["x"], "f": ["-x"]})", "test"),
+               InputError);  // no parameter
   EXPECT_FALSE(IsNonlinearProblemText("{not json"));
   EXPECT_TRUE(IsNonlinearProblemText(R"({"format": "lpv-nonlinear/1"})"));
 }
