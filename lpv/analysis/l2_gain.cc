@@ -164,6 +164,39 @@ void Finish(L2GainReport* report) {
   report->summary = s.str();
 }
 
+// Step 2 of the file comment at gamma_c: max t with t I <= P <= p_cap I and
+// -N(gamma_c) >= t I at report's samples and rate vertices, then the P of
+// t*/2, checked by lpv/lmi/verdict.h (report->lmi_verdict when the check
+// ran). Counts the solve in *report. False (no P) when the solve returned no
+// point, t* <= 0 or the check failed.
+bool StrictlyFeasibleP(const Plant& plant, double gamma_c, double p_cap, const std::vector<std::string>& names,
+                       LmiSolver& solver, const L2GainOptions& options, L2GainReport* report,
+                       std::vector<Eigen::MatrixXd>* P) {
+  const BrlLmi lmi = BuildBrl(plant, report->basis, report->samples, report->rate_vertices, gamma_c, p_cap, names);
+  LmiSolution s = solver.Solve(lmi.problem, options.solve);
+  ++report->solves;
+  report->solver_status = s.status;
+  if (s.x.size() != lmi.problem.num_scalars()) return false;
+  const int t = lmi.problem.variable(lmi.t).offset;
+  if (!(s.x(t) > 0.0)) return false;
+  s.x(t) *= 0.5;
+  report->lmi_verdict = Verify(lmi.problem, s, options.verdict);
+  if (report->lmi_verdict.verdict != Verdict::kFeasible) return false;
+  P->clear();
+  for (VariableId v : lmi.P) P->push_back(lmi.problem.VariableValue(v, s.x));
+  return true;
+}
+
+// The functions that must be positive definite for gamma: P and -N(., v,
+// gamma) at every rate vertex of report.
+std::vector<MatrixFunctionPtr> BrlFunctions(const Plant& plant, const L2GainReport& report,
+                                            const std::vector<Eigen::MatrixXd>& P, double gamma) {
+  const BrlLeaves leaves = MakeLeaves(plant, report.basis, P);
+  std::vector<MatrixFunctionPtr> functions{leaves.p};
+  for (const Eigen::VectorXd& v : report.rate_vertices) functions.push_back(NegatedBrl(leaves, v, gamma));
+  return functions;
+}
+
 L2GainReport Run(const Plant& plant, const ParameterSet* parameters, const std::vector<Eigen::VectorXd>* vertices,
                  FrozenAnalysis frozen, LyapunovBasis basis, std::vector<Eigen::VectorXd> rates,
                  std::vector<std::string> names, LmiSolver& solver, const L2GainOptions& options,
@@ -218,31 +251,11 @@ L2GainReport Run(const Plant& plant, const ParameterSet* parameters, const std::
       p_cap = std::max(p_cap, SmallestSymmetricEigenvalue(p1).largest);
     }
     p_cap = 100.0 * std::max(p_cap, 1e-12);
-    const BrlLmi second = BuildBrl(plant, report.basis, report.samples, report.rate_vertices, gamma_c, p_cap, names);
-    LmiSolution s2 = solver.Solve(second.problem, options.solve);
-    ++report.solves;
-    report.solver_status = s2.status;
-    if (s2.x.size() != second.problem.num_scalars()) {
+    if (!StrictlyFeasibleP(plant, gamma_c, p_cap, names, solver, options, &report, &report.P)) {
       report.verdict = Verdict::kUnknown;
       break;
     }
-    const int t = second.problem.variable(second.t).offset;
-    const double t_star = s2.x(t);
-    if (!(t_star > 0.0)) {
-      report.verdict = Verdict::kUnknown;
-      break;
-    }
-    s2.x(t) = 0.5 * t_star;
-    report.lmi_verdict = Verify(second.problem, s2, options.verdict);
-    if (report.lmi_verdict.verdict != Verdict::kFeasible) {
-      report.verdict = Verdict::kUnknown;
-      break;
-    }
-    report.P.clear();
-    for (VariableId v : second.P) report.P.push_back(second.problem.VariableValue(v, s2.x));
-    const BrlLeaves leaves = MakeLeaves(plant, report.basis, report.P);
-    std::vector<MatrixFunctionPtr> functions{leaves.p};
-    for (const Eigen::VectorXd& v : report.rate_vertices) functions.push_back(NegatedBrl(leaves, v, gamma_c));
+    const std::vector<MatrixFunctionPtr> functions = BrlFunctions(plant, report, report.P, gamma_c);
     if (convexity || vertices != nullptr) {
       // N is affine (polytope) or multi-affine (box, constant P) in the
       // parameters: positive definiteness at the vertices covers the set.
@@ -272,27 +285,12 @@ L2GainReport Run(const Plant& plant, const ParameterSet* parameters, const std::
         for (int step = 0; step < options.tighten_steps; ++step) {
           const double mid = std::sqrt(failed * works);
           const double gamma_m = std::max(0.0, report.gamma_lmi) * (1.0 + mid) + 1e-12;
-          const BrlLmi tight = BuildBrl(plant, report.basis, report.samples, report.rate_vertices, gamma_m, p_cap, names);
-          LmiSolution st = solver.Solve(tight.problem, options.solve);
-          ++report.solves;
-          report.solver_status = st.status;
-          bool ok = st.x.size() == tight.problem.num_scalars();
-          const int tt = ok ? tight.problem.variable(tight.t).offset : 0;
-          ok = ok && st.x(tt) > 0.0;
-          VerdictReport tight_verdict;
-          if (ok) {
-            st.x(tt) *= 0.5;
-            tight_verdict = Verify(tight.problem, st, options.verdict);
-            ok = tight_verdict.verdict == Verdict::kFeasible;
-          }
           std::vector<Eigen::MatrixXd> tight_p;
           PositiveDefiniteCheck tight_check;
+          const VerdictReport kept = report.lmi_verdict;
+          bool ok = StrictlyFeasibleP(plant, gamma_m, p_cap, names, solver, options, &report, &tight_p);
           if (ok) {
-            for (VariableId v : tight.P) tight_p.push_back(tight.problem.VariableValue(v, st.x));
-            const BrlLeaves tl = MakeLeaves(plant, report.basis, tight_p);
-            std::vector<MatrixFunctionPtr> tf{tl.p};
-            for (const Eigen::VectorXd& v : report.rate_vertices) tf.push_back(NegatedBrl(tl, v, gamma_m));
-            tight_check = CheckPositiveDefinite(tf, lo, hi, axes, whole_set);
+            tight_check = CheckPositiveDefinite(BrlFunctions(plant, report, tight_p, gamma_m), lo, hi, axes, whole_set);
             ok = tight_check.outcome == WholeSetCheck::Outcome::kCertified;
           }
           if (ok) {
@@ -300,9 +298,9 @@ L2GainReport Run(const Plant& plant, const ParameterSet* parameters, const std::
             report.gamma = gamma_m;
             report.P = std::move(tight_p);
             report.whole_set = std::move(tight_check);
-            report.lmi_verdict = std::move(tight_verdict);
           } else {
             failed = mid;
+            report.lmi_verdict = kept;  // the certificate's check, not the failed attempt's
           }
         }
       }
