@@ -9,7 +9,8 @@
 //                         --export FILE.dat-s [--skip-ipopt] [--skip-csdp]
 //                         [--linear-solver auto|dense|mumps]  (Ipopt's KKT solver)
 //                         [--no-epigraph-split]  (phase 1 over every block)
-//                         [--no-reuse-path] [--early-gap G]  (constraint generation)
+//                         [--no-reuse-path] [--early-gap G] [--max-cosine C]
+//                         (constraint generation)
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -107,6 +108,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-epigraph-split") ipopt_options.phase1_epigraph_split = false;
     else if (a == "--no-reuse-path") ipopt_options.constraint_generation_reuse_path = false;
     else if (a == "--early-gap") ipopt_options.constraint_generation_early_gap = std::stod(next());
+    else if (a == "--max-cosine") ipopt_options.constraint_generation_max_cosine = std::stod(next());
     else if (a == "--linear-solver") {
       const std::string v = next();
       if (v == "auto") ipopt_options.linear_solver = lpv::IpoptLinearSolver::kAuto;

@@ -88,10 +88,21 @@ struct IpoptBackendOptions {
   /// Constraint generation is used when the problem has more sampled LMIs
   /// than this (0: always when there are sampled LMIs; negative: never).
   int constraint_generation_threshold = 64;
-  /// Sampled LMIs in the first active set (evenly spaced) and added per
-  /// constraint-generation round (the most violated); at least twice the
-  /// size of the largest LMI is used.
+  /// Sampled LMIs in the first active set (evenly spaced) and at most added
+  /// per constraint-generation round (the most violated, see
+  /// constraint_generation_max_cosine); at least twice the size of the
+  /// largest LMI is used.
   int constraint_generation_batch = 16;
+  /// A round adds the violated LMIs in order of violation but skips each
+  /// whose cut (the linearisation of its least eigenvalue at the round's
+  /// point) has a normal at a cosine above this with that of an LMI already
+  /// added: on a dense grid the most violated LMIs are neighbours with
+  /// nearly the same cut. The skipped ones are checked again after the next
+  /// round. 1: the `batch` most violated. Measured (solvers/ipopt/NOTES.md):
+  /// rate n = 16, N = 1000: 317 -> 66 LMIs active at the end, 745 -> 450
+  /// Ipopt iterations; flat between 0.7 and 0.9. Must be in (0, 1]
+  /// (InputError).
+  double constraint_generation_max_cosine = 0.8;
   /// After a constraint-generation round, start phase 2 from the most
   /// advanced centred point of the previous round's barrier path that is
   /// strictly inside the added LMIs, instead of phase 1 from the previous
@@ -119,7 +130,8 @@ struct IpoptBackendOptions {
 };
 
 /// An Ipopt-backed LmiSolver. Options are checked by Solve (InputError for a
-/// non-positive or NaN variable_bound or batch).
+/// non-positive or NaN variable_bound or batch, a max_cosine outside (0, 1],
+/// a negative or infinite early_gap).
 std::unique_ptr<LmiSolver> MakeIpoptSolver(const IpoptBackendOptions& options = {});
 
 }  // namespace lpv

@@ -25,6 +25,7 @@
 #include "lpv/core/error.h"
 #include "lpv/lmi/certificate_polish.h"
 #include "lpv/lmi/reduced_problem.h"
+#include "solvers/ipopt/cut_selection.h"
 #include "solvers/ipopt/dense_ma27.h"
 #include "solvers/ipopt/epigraph_split.h"
 #include "solvers/ipopt/lmi_nlp.h"
@@ -36,6 +37,7 @@ namespace {
 using ipopt_internal::EpigraphShift;
 using ipopt_internal::EpigraphSplit;
 using ipopt_internal::InstallDenseMa27;
+using ipopt_internal::SelectDiverseCuts;
 using ipopt_internal::SplitEpigraph;
 using ipopt_internal::LmiNlp;
 using ipopt_internal::NlpResult;
@@ -824,6 +826,10 @@ void CheckBackendOptions(const IpoptBackendOptions& o, const LmiSolveOptions& op
     ThrowInputError(source, "constraint_generation_batch", "must be positive",
                     std::to_string(o.constraint_generation_batch));
   }
+  if (!(o.constraint_generation_max_cosine > 0.0 && o.constraint_generation_max_cosine <= 1.0)) {
+    ThrowInputError(source, "constraint_generation_max_cosine", "must be in (0, 1]",
+                    FormatNumber(o.constraint_generation_max_cosine));
+  }
   if (!(o.constraint_generation_early_gap >= 0.0) || !std::isfinite(o.constraint_generation_early_gap)) {
     ThrowInputError(source, "constraint_generation_early_gap", "must be finite and >= 0",
                     FormatNumber(o.constraint_generation_early_gap));
@@ -956,10 +962,12 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
   // the first round's optimum violates most of what is added, and the path
   // to it was run to the full tolerance for nothing.
   std::vector<std::pair<double, int>> early_violated;
+  Eigen::VectorXd early_z;  // where early_violated was found
   if (use_cg && has_cost && o_.constraint_generation_early_gap > 0.0) {
     ctx.early_gap = o_.constraint_generation_early_gap;
     ctx.early_check = [&](const Eigen::VectorXd& z) {
       early_violated = violators(z);
+      early_z = z;
       return !early_violated.empty();
     };
   }
@@ -1027,12 +1035,13 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
                (violated.empty() ? std::string() : " (least eigenvalue " + FormatNumber(violated[0].first) + ")") +
                "; ";
     if (violated.empty()) break;
-    const std::size_t add = std::min(violated.size(), static_cast<std::size_t>(batch_size));
-    added.clear();
-    for (std::size_t i = 0; i < add; ++i) {
-      added.push_back(violated[i].second);
-      in_active[static_cast<std::size_t>(violated[i].second)] = 1;
-      active.push_back(violated[i].second);
+    // At most batch_size of them, no two with nearly parallel cuts
+    // (cut_selection.h).
+    added = SelectDiverseCuts(rp, violated, early ? early_z : sub.z, batch_size,
+                              o_.constraint_generation_max_cosine);
+    for (int b : added) {
+      in_active[static_cast<std::size_t>(b)] = 1;
+      active.push_back(b);
     }
     std::sort(active.begin(), active.end());
     z0 = sub.z;
