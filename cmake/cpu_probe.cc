@@ -11,6 +11,7 @@ int main() {
 #else
   // Feature names every GCC and Clang knows; a CPU with AVX2, FMA and BMI2
   // (Haswell, Zen and later) has the rest of the level (F16C, MOVBE, LZCNT).
+  // lpv/core/build_info.cc's load-time check uses the same list.
   const bool v3 = __builtin_cpu_supports("avx") && __builtin_cpu_supports("avx2") &&
                   __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
                   __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("popcnt");

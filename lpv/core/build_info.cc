@@ -31,8 +31,11 @@ __attribute__((constructor(101), target("arch=x86-64"))) void RequireX8664V3() {
 #if !defined(__clang__) && __GNUC__ >= 12
   const bool ok = __builtin_cpu_supports("x86-64-v3");
 #else
-  const bool ok = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-                  __builtin_cpu_supports("bmi2");
+  // The list of cmake/cpu_probe.cc, so that the library refuses exactly the
+  // CPUs on which the configure-time probe would have chosen the baseline.
+  const bool ok = __builtin_cpu_supports("avx") && __builtin_cpu_supports("avx2") &&
+                  __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
+                  __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("popcnt");
 #endif
   if (ok) return;
   static const char kMessage[] =
