@@ -30,7 +30,8 @@ target_link_libraries(ipopt_floor_bench PRIVATE PkgConfig::IPOPT)
 # lmi_compare` runs the full table (long); CTest runs the n = 2, N = 2 smoke
 # case.
 add_executable(lmi_compare_tool ${CMAKE_CURRENT_SOURCE_DIR}/lmi/lmi_compare_tool.cc
-               ${PROJECT_SOURCE_DIR}/tests/support/lmi_test_problems.cc)
+               ${PROJECT_SOURCE_DIR}/tests/support/lmi_test_problems.cc
+               ${PROJECT_SOURCE_DIR}/tests/support/synthesis_test_problem.cc)
 target_link_libraries(lmi_compare_tool PRIVATE lpv lpv_warnings)
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_custom_target(lmi_compare

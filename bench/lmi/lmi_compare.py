@@ -155,13 +155,24 @@ def main():
                    statistics.median(ratios_lib), max(ratios_lib), len(rows), ", ".join(isa)))
     print(summary)
     lines.append(summary)
+    # Compared where the csdp binary finished; an unverified "stable" of
+    # Ipopt's is not CSDP's "stable".
+    finished = [r for r in rows if r["csdp_bin"].get("objective") is not None]
     agree = all(
-        r["ipopt"]["status"] == "solved" and r["csdp_bin"].get("objective") is not None and
+        r["ipopt"]["status"] == "solved" and
         abs(r["ipopt"]["objective"] - r["csdp_bin"]["objective"]) <=
-        1e-6 * max(1.0, abs(r["csdp_bin"]["objective"])) for r in rows)
-    verdicts = all(r["ipopt"]["verdict"].split("(")[0] == verdict_of(r["csdp_bin"].get("objective"))
-                   for r in rows)
-    tail = "optima agree to 1e-6: %s; same verdicts: %s" % (agree, verdicts)
+        1e-6 * max(1.0, abs(r["csdp_bin"]["objective"])) for r in finished)
+
+    def ipopt_verdict(v):
+        return {"stable(verified)": "stable"}.get(v, v)
+    verdicts = all(ipopt_verdict(r["ipopt"]["verdict"]) == verdict_of(r["csdp_bin"]["objective"])
+                   for r in finished)
+    unfinished = len(rows) - len(finished)
+    if unfinished:
+        summary_csdp = " (on the %d cases the csdp binary finished)" % len(finished)
+    else:
+        summary_csdp = ""
+    tail = "optima agree to 1e-6: %s; same verdicts: %s%s" % (agree, verdicts, summary_csdp)
     print(tail)
     lines.append(tail)
     if a.out:

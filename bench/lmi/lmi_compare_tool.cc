@@ -9,6 +9,7 @@
 //                         --export FILE.dat-s [--skip-ipopt] [--skip-csdp]
 //                         [--linear-solver auto|dense|mumps]  (Ipopt's KKT solver)
 //                         [--no-epigraph-split]  (phase 1 over every block)
+//                         [--no-interior-step]  (the optimum as the path ends)
 //                         [--no-reuse-path] [--early-gap G] [--max-cosine C]
 //                         (constraint generation)
 #include <Eigen/Dense>
@@ -31,6 +32,7 @@
 #include "lpv/model/parameter.h"
 #include "lpv/synthesis/state_feedback_lmi.h"
 #include "tests/support/lmi_test_problems.h"
+#include "tests/support/synthesis_test_problem.h"
 
 namespace {
 
@@ -108,6 +110,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-epigraph-split") ipopt_options.phase1_epigraph_split = false;
     else if (a == "--no-reuse-path") ipopt_options.constraint_generation_reuse_path = false;
     else if (a == "--early-gap") ipopt_options.constraint_generation_early_gap = std::stod(next());
+    else if (a == "--no-interior-step") ipopt_options.interior_step = false;
     else if (a == "--max-cosine") ipopt_options.constraint_generation_max_cosine = std::stod(next());
     else if (a == "--linear-solver") {
       const std::string v = next();
@@ -143,32 +146,8 @@ int main(int argc, char** argv) {
     problem = &common->problem;
     t_offset = problem->variable(common->t).offset;
   } else if (kind == "synthesis") {
-    // The synthesis LMI of lpv synthesize (lpv/synthesis/state_feedback_lmi.h)
-    // for an open-loop unstable A(rho) = A0 + rho A1 (spectral abscissa of A0
-    // +0.5, |A1| ~ 0.3), rho in [-1, 1] at `points` equally spaced samples,
-    // |rho'| <= 1, Bu random n x max(1, n/4), Y and W affine in rho, effort
-    // bound 10 (||K|| <= 10 at the samples): max t s.t. I <= Y <= kappa I,
-    // [[100 I, W], [W', Y]] >= 0, N(rho, v) >= t I at both rate vertices.
-    const auto two = lpv::testing::RandomPolytope(n, 2, -0.5, 0.3, seed);
-    const int m = std::max(1, n / 4);
-    std::mt19937 rng(seed + 7u);
-    std::normal_distribution<double> g;
-    const MatrixXd B = MatrixXd::NullaryExpr(n, m, [&] { return g(rng); });
-    const Eigen::VectorXd offset = Eigen::VectorXd::Zero(1), scale = Eigen::VectorXd::Ones(1);
-    const auto A =
-        lpv::MakePolynomialFunction({{{0}, 0.5 * (two[0] + two[1])}, {{1}, 0.5 * (two[1] - two[0])}}, offset, scale);
-    const auto Bu = lpv::MakePolynomialFunction({{{0}, B}}, offset, scale);
-    const lpv::ParameterSet parameters(
-        {lpv::Parameter("rho", "", -1.0, 1.0, std::nullopt, lpv::RateBound::Symmetric(1.0))});
-    const lpv::LyapunovBasis basis = lpv::MakeLyapunovBasis(lpv::LyapunovClass::Parse("affine"), parameters);
-    std::vector<Eigen::VectorXd> samples;
-    for (int i = 0; i < points; ++i) {
-      samples.push_back(Eigen::VectorXd::Constant(1, points == 1 ? 0.0 : -1.0 + 2.0 * i / (points - 1)));
-    }
-    lpv::LyapunovLmiOptions lmi_options;
-    lmi_options.condition_bound = kappa;
-    synthesis = std::make_unique<lpv::StateFeedbackLmi>(lpv::BuildStateFeedbackLmi(
-        *A, *Bu, basis, samples, lpv::RateVertices(basis, parameters), lmi_options, 10.0));
+    // The synthesis LMI of lpv synthesize (tests/support/synthesis_test_problem.h).
+    synthesis = lpv::testing::MakeSynthesisBenchProblem(n, points, seed, kappa);
     problem = &synthesis->problem;
     t_offset = problem->variable(synthesis->t).offset;
   } else {

@@ -127,6 +127,13 @@ struct IpoptBackendOptions {
   /// in, phase 1's barrier centres lie at the box |z| ~ variable_bound and
   /// Ipopt spends 17-18 iterations getting there (solvers/ipopt/NOTES.md).
   bool phase1_epigraph_split = true;
+  /// After an optimum of a problem with an objective, move the point towards
+  /// the last barrier path's start by at most a tenth of the solve tolerance
+  /// in the objective, when that raises the least slack over all LMIs
+  /// (solvers/ipopt/interior_step.h): LMIs binding with large multipliers
+  /// end the path inside by less than the independent check's rounding
+  /// allowance (lpv/lmi/verdict.h), and the point then fails it.
+  bool interior_step = true;
 };
 
 /// An Ipopt-backed LmiSolver. Options are checked by Solve (InputError for a

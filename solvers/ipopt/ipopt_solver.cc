@@ -28,6 +28,7 @@
 #include "solvers/ipopt/cut_selection.h"
 #include "solvers/ipopt/dense_ma27.h"
 #include "solvers/ipopt/epigraph_split.h"
+#include "solvers/ipopt/interior_step.h"
 #include "solvers/ipopt/lmi_nlp.h"
 #include "solvers/ipopt/scaled_stage.h"
 
@@ -38,6 +39,7 @@ using ipopt_internal::EpigraphShift;
 using ipopt_internal::EpigraphSplit;
 using ipopt_internal::InstallDenseMa27;
 using ipopt_internal::SelectDiverseCuts;
+using ipopt_internal::StepInside;
 using ipopt_internal::SplitEpigraph;
 using ipopt_internal::LmiNlp;
 using ipopt_internal::NlpResult;
@@ -1045,6 +1047,20 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
     }
     std::sort(active.begin(), active.end());
     z0 = sub.z;
+  }
+
+  // Into the interior by a tenth of the solve tolerance in the objective
+  // (interior_step.h): LMIs binding with large multipliers end the path
+  // inside by less than the verdict's rounding allowance. Towards the last
+  // path's start, inside every LMI of that path.
+  if (o_.interior_step && has_cost && sub.status == SolverStatus::kSolved && !trail.empty()) {
+    const double budget =
+        0.1 * options.tolerance * (1.0 + std::abs(rp.cost.dot(sub.z) + rp.cost_offset));
+    const ipopt_internal::InteriorStep step = StepInside(rp, sub.z, trail.front().z, budget);
+    ctx.log += std::string("interior step ") + (step.taken ? "" : "not taken ") + "(theta " +
+               FormatNumber(step.theta) + ", least scaled slack " + FormatNumber(step.slack_before) +
+               " -> " + FormatNumber(step.slack_after) + "); ";
+    sub.z = step.z;
   }
 
   sol.x = rp.Expand(sub.z);
