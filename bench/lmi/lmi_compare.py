@@ -157,7 +157,8 @@ def main():
     lines.append(summary)
     # Compared where the csdp binary finished; an unverified "stable" of
     # Ipopt's is not CSDP's "stable".
-    finished = [r for r in rows if r["csdp_bin"].get("objective") is not None]
+    finished = [r for r in rows
+                if r["csdp_bin"].get("status") == "solved" and r["csdp_bin"].get("objective") is not None]
     agree = all(
         r["ipopt"]["status"] == "solved" and
         abs(r["ipopt"]["objective"] - r["csdp_bin"]["objective"]) <=
@@ -178,8 +179,9 @@ def main():
     if a.out:
         with open(a.out, "w") as f:
             f.write("\n".join(lines) + "\n")
-    # The smoke run fails on disagreement; the full run reports it.
-    return 0 if (not a.smoke or (agree and verdicts)) else 1
+    # The smoke run fails on disagreement, and when the csdp binary did not
+    # solve its case (nothing was compared then); the full run reports it.
+    return 0 if (not a.smoke or (agree and verdicts and unfinished == 0)) else 1
 
 
 if __name__ == "__main__":

@@ -127,12 +127,13 @@ struct IpoptBackendOptions {
   /// in, phase 1's barrier centres lie at the box |z| ~ variable_bound and
   /// Ipopt spends 17-18 iterations getting there (solvers/ipopt/NOTES.md).
   bool phase1_epigraph_split = true;
-  /// After an optimum of a problem with an objective, move the point towards
-  /// the last barrier path's start by at most a tenth of the solve tolerance
-  /// in the objective, when that raises the least slack over all LMIs
-  /// (solvers/ipopt/interior_step.h): LMIs binding with large multipliers
-  /// end the path inside by less than the independent check's rounding
-  /// allowance (lpv/lmi/verdict.h), and the point then fails it.
+  /// Barrier formulation: after an optimum of a problem with an objective f,
+  /// move the point towards the last barrier path's start, raising f by at
+  /// most 0.1 * tolerance * (1 + |f|), when that raises the least scaled
+  /// slack over all LMIs and violates no LMI left out by constraint
+  /// generation (solvers/ipopt/interior_step.h): LMIs binding with large
+  /// multipliers end the path inside by less than the independent check's
+  /// rounding allowance (lpv/lmi/verdict.h), and the point then fails it.
   bool interior_step = true;
 };
 

@@ -1052,15 +1052,25 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
   // Into the interior by a tenth of the solve tolerance in the objective
   // (interior_step.h): LMIs binding with large multipliers end the path
   // inside by less than the verdict's rounding allowance. Towards the last
-  // path's start, inside every LMI of that path.
-  if (o_.interior_step && has_cost && sub.status == SolverStatus::kSolved && !trail.empty()) {
+  // path's start, inside every LMI of that path (the barrier formulation's
+  // trail; the pivots formulation keeps none). Not from an optimum at the
+  // variable box (reported as unbounded below), not to a point at it, and
+  // not when an LMI left out by constraint generation would become violated
+  // there (the least slack over all LMIs rises, but a tolerated one below 0
+  // could make another fall below its tolerance).
+  const auto at_box = [&](const Eigen::VectorXd& z) {
+    return z.size() > 0 && z.cwiseAbs().maxCoeff() >= 0.5 * o_.variable_bound;
+  };
+  if (o_.interior_step && has_cost && sub.status == SolverStatus::kSolved && !trail.empty() &&
+      !at_box(sub.z)) {
     const double budget =
         0.1 * options.tolerance * (1.0 + std::abs(rp.cost.dot(sub.z) + rp.cost_offset));
     const ipopt_internal::InteriorStep step = StepInside(rp, sub.z, trail.front().z, budget);
-    ctx.log += std::string("interior step ") + (step.taken ? "" : "not taken ") + "(theta " +
+    const bool keep = step.taken && !at_box(step.z) && (!use_cg || violators(step.z).empty());
+    ctx.log += std::string("interior step ") + (keep ? "" : "not taken ") + "(theta " +
                FormatNumber(step.theta) + ", least scaled slack " + FormatNumber(step.slack_before) +
                " -> " + FormatNumber(step.slack_after) + "); ";
-    sub.z = step.z;
+    if (keep) sub.z = step.z;
   }
 
   sol.x = rp.Expand(sub.z);

@@ -54,10 +54,9 @@ TEST(L2GainTest, FirstOrderClosedForm) {
     ASSERT_EQ(r.verdict, Verdict::kFeasible) << solver->name() << ": " << r.summary;
     EXPECT_NEAR(r.gamma_lmi, 0.75, 1e-6 * 0.75) << solver->name();
     EXPECT_GE(r.gamma, 0.75);
-    // The first slack (1 %) closes: gamma = gamma_lmi (1 + 1e-2), gamma_lmi
-    // within the 1e-6 checked above (the solver's objective is good to its
-    // tolerance, 1e-8 relative, not to the last digit).
-    EXPECT_LE(r.gamma, 0.75 * (1 + 1e-6) * (1 + 1e-2));
+    // The first slack (1 %) closes: gamma = gamma_lmi (1 + 1e-2) + 1e-12
+    // (lpv/analysis/l2_gain.h), to the rounding of that product.
+    EXPECT_LE(r.gamma, r.gamma_lmi * (1 + 1e-2) + 1e-11);
     EXPECT_EQ(r.guarantee, CertificateGuarantee::kWholeSetConvexity);
   }
 }

@@ -14,7 +14,6 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,19 +37,19 @@ double LeastEigenvalue(const MatrixXd& G) {
 }
 
 TEST(CutSelectionTest, NormalIsTheNormalisedGradientOfTheLeastEigenvalue) {
-  std::mt19937 rng(5);
-  std::normal_distribution<double> gauss;
-  const auto random_symmetric = [&]() {
+  // Fixed, generic symmetric coefficients (no library random numbers, so
+  // the same matrices with every standard library).
+  const auto coefficient = [](int k) {
     MatrixXd M(3, 3);
     for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) M(i, j) = gauss(rng);
+      for (int j = 0; j < 3; ++j) M(i, j) = std::sin(1.3 * k + 0.7 * i + 1.9 * j);
     }
     return MatrixXd(M + M.transpose());
   };
   LmiProblem problem;
-  LmiExpression F = LmiExpression::Constant(random_symmetric());
-  for (int k = 0; k < 4; ++k) {
-    F += problem.Scaled(problem.AddScalar("s" + std::to_string(k)), random_symmetric());
+  LmiExpression F = LmiExpression::Constant(coefficient(0));
+  for (int k = 1; k <= 4; ++k) {
+    F += problem.Scaled(problem.AddScalar("s" + std::to_string(k)), coefficient(k));
   }
   problem.AddLmi("F", F);
   const ReducedProblem rp = ReduceProblem(problem);
@@ -97,7 +96,7 @@ TEST(CutSelectionTest, SkipsNearlyParallelCutsOnly) {
   EXPECT_EQ(SelectDiverseCuts(rp, violated, z, 3, 1.0), (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(SelectDiverseCuts(rp, {{-0.93, 1}, {-1.0, 0}}, z, 10, 0.8), (std::vector<int>{1}));
   EXPECT_TRUE(SelectDiverseCuts(rp, {}, z, 10, 0.8).empty());
-  EXPECT_EQ(CutNormal(rp, 1, z), VectorXd(VectorXd(Eigen::Vector2d(1.0, 0.1)).normalized()));
+  EXPECT_TRUE(CutNormal(rp, 1, z).isApprox(Eigen::Vector2d(1.0, 0.1).normalized(), 1e-15));
 }
 
 // min a + b over 80 sampled scalar LMIs a >= c_i (i < 40) and b >= c_i,

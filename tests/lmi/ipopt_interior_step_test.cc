@@ -7,8 +7,8 @@
 //
 // Tolerances: the scalar problems' slacks are differences of numbers of
 // order 1, so they are compared at 1e-15 absolute (a few ulps); the
-// objective of the backend's solve is compared with 1 at 2e-8 relative (the
-// solve tolerance 1e-8 plus the step's 1e-9).
+// objective of the backend's solve is compared with 1 at 3e-8 (the duality
+// gap's 1e-8 (1 + |f|) = 2e-8 plus the step's tenth of it).
 #include "solvers/ipopt/interior_step.h"
 
 #include <gtest/gtest.h>
@@ -88,10 +88,13 @@ TEST(InteriorStepTest, StepThatLowersTheLeastSlackIsRefused) {
 // [W', Y]] >= 0 and the bounds on Y carry no t): every optimum with t* > 0
 // must pass the independent check at t = t*/2, which gives room only to
 // the LMIs with t. Twenty instances; without the step two of them failed
-// it (2026-12-21: n = 4, N = 100, seed 47514, the effort LMI at rho = -1
-// inside by 9.6e-13 against an allowance of 2.1e-12; n = 8, N = 10, seed
-// 55433). The objective stays within the solve tolerance of the optimum
-// without the step (1e-8 relative, the step adds at most a tenth of it).
+// it (2026-12-21: n = 4, N = 100, seed 47514 and n = 8, N = 10, seed 55433;
+// the table's n = 4, N = 100, seed 4100 had the effort LMI at rho = -1
+// inside by 9.6e-13 against an allowance of 2.1e-12). Whether a point
+// without the step fails depends on the last digits of the path (BLAS,
+// compiler), so that count is printed, not asserted; the assertion is that
+// every point with the step passes. The two solves are the same up to the
+// step, which raises the objective by at most 0.1 * 1e-8 * (1 + |f|).
 TEST(InteriorStepTest, SynthesisOptimaPassTheIndependentCheck) {
   int unverified_without = 0, stable = 0;
   for (const auto& [n, points] : {std::pair<int, int>{4, 100}, std::pair<int, int>{8, 10}}) {
@@ -105,8 +108,9 @@ TEST(InteriorStepTest, SynthesisOptimaPassTheIndependentCheck) {
       const LmiSolution without = MakeIpoptSolver(plain)->Solve(lmi->problem, {});
       ASSERT_EQ(with.status, SolverStatus::kSolved) << with.raw_status;
       ASSERT_EQ(without.status, SolverStatus::kSolved) << without.raw_status;
-      EXPECT_NEAR(with.primal_objective, without.primal_objective,
-                  1e-8 * (1.0 + std::abs(without.primal_objective)));
+      const double budget = 0.1 * 1e-8 * (1.0 + std::abs(without.primal_objective));
+      EXPECT_GE(with.primal_objective, without.primal_objective - 1e-6 * budget);
+      EXPECT_LE(with.primal_objective, without.primal_objective + (1.0 + 1e-6) * budget);
       if (!(with.x(t) > 1e-6)) continue;  // not certified: nothing to verify
       ++stable;
       VectorXd x = with.x;
@@ -135,7 +139,7 @@ TEST(InteriorStepTest, BackendStepKeepsTheObjectiveWithinTheTolerance) {
   const LmiSolution s = MakeIpoptSolver()->Solve(problem, {});
   ASSERT_EQ(s.status, SolverStatus::kSolved) << s.raw_status;
   EXPECT_NE(s.raw_status.find("interior step ("), std::string::npos) << s.raw_status;
-  EXPECT_NEAR(s.primal_objective, 1.0, 2e-8);
+  EXPECT_NEAR(s.primal_objective, 1.0, 3e-8);
   const FeasibilityCheck check = CheckFeasible(problem, s.x);
   EXPECT_TRUE(check.passed) << s.raw_status;
 }
