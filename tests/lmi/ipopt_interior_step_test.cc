@@ -87,7 +87,9 @@ TEST(InteriorStepTest, StepThatLowersTheLeastSlackIsRefused) {
 // The benchmark's synthesis LMI (max t; the effort LMIs [[100 I, W],
 // [W', Y]] >= 0 and the bounds on Y carry no t): every optimum with t* > 0
 // must pass the independent check at t = t*/2, which gives room only to
-// the LMIs with t. Twenty instances; without the step two of them failed
+// the LMIs with t. Eight instances, seeds 7919 s for s = 5..8 (of twenty,
+// s = 1..10, these hold both failures; the ASan build took 139 s for the
+// twenty). Without the step two of them failed
 // it (2026-12-21: n = 4, N = 100, seed 47514 and n = 8, N = 10, seed 55433;
 // the table's n = 4, N = 100, seed 4100 had the effort LMI at rho = -1
 // inside by 9.6e-13 against an allowance of 2.1e-12). Whether a point
@@ -98,7 +100,7 @@ TEST(InteriorStepTest, StepThatLowersTheLeastSlackIsRefused) {
 TEST(InteriorStepTest, SynthesisOptimaPassTheIndependentCheck) {
   int unverified_without = 0, stable = 0;
   for (const auto& [n, points] : {std::pair<int, int>{4, 100}, std::pair<int, int>{8, 10}}) {
-    for (std::uint32_t s = 1; s <= 10; ++s) {
+    for (std::uint32_t s = 5; s <= 8; ++s) {  // 6 and 7: the failures below
       const std::uint32_t seed = 7919u * s;
       const auto lmi = testing::MakeSynthesisBenchProblem(n, points, seed);
       const int t = lmi->problem.variable(lmi->t).offset;
@@ -122,7 +124,7 @@ TEST(InteriorStepTest, SynthesisOptimaPassTheIndependentCheck) {
       if (!CheckFeasible(lmi->problem, y).passed) ++unverified_without;
     }
   }
-  EXPECT_GE(stable, 10);
+  EXPECT_GE(stable, 4);
   std::cout << "[ipopt] synthesis optima with t* > 0: " << stable << "; failing the check without the step: "
             << unverified_without << ", with it: 0 expected\n";
 }
