@@ -964,12 +964,10 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
   // the first round's optimum violates most of what is added, and the path
   // to it was run to the full tolerance for nothing.
   std::vector<std::pair<double, int>> early_violated;
-  Eigen::VectorXd early_z;  // where early_violated was found
   if (use_cg && has_cost && o_.constraint_generation_early_gap > 0.0) {
     ctx.early_gap = o_.constraint_generation_early_gap;
     ctx.early_check = [&](const Eigen::VectorXd& z) {
       early_violated = violators(z);
-      early_z = z;
       return !early_violated.empty();
     };
   }
@@ -1039,7 +1037,7 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
     if (violated.empty()) break;
     // At most batch_size of them, no two with nearly parallel cuts
     // (cut_selection.h).
-    added = SelectDiverseCuts(rp, violated, early ? early_z : sub.z, batch_size,
+    added = SelectDiverseCuts(rp, violated, sub.z, batch_size,
                               o_.constraint_generation_max_cosine);
     for (int b : added) {
       in_active[static_cast<std::size_t>(b)] = 1;
@@ -1104,7 +1102,7 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
   }
   sol.status = sub.status;
   if (sol.status == SolverStatus::kSolved && has_cost && o_.formulation == IpoptFormulation::kBarrier &&
-      sub.z.size() > 0 && sub.z.cwiseAbs().maxCoeff() >= 0.5 * o_.variable_bound) {
+      at_box(sub.z)) {
     // The objective kept decreasing up to the variable box.
     sol.status = SolverStatus::kDualInfeasible;
     ctx.log += "the optimum lies at the variable bound (objective unbounded below); ";
