@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "lpv/analysis/box_polya.h"
 #include "lpv/analysis/lyapunov_lmi.h"
 #include "lpv/analysis/sample_points.h"
 #include "lpv/analysis/simplex_lyapunov.h"
@@ -168,6 +169,8 @@ const char* CertificateGuaranteeName(CertificateGuarantee g) {
       return "whole-set (vertex convexity)";
     case CertificateGuarantee::kWholeSetPolya:
       return "whole-set (Polya coefficients)";
+    case CertificateGuarantee::kWholeSetBoxPolya:
+      return "whole-set (Bernstein coefficients on the box)";
     case CertificateGuarantee::kSamplesOnly:
       return "sample points only";
     case CertificateGuarantee::kNone:
@@ -250,6 +253,10 @@ CertifyReport CertifyModel(const LpvModel& model, LmiSolver& solver, const Certi
   CheckCommon(options);
   const ParameterMatrix& a = model.a();
   if (model.scheduling() == LpvModel::Scheduling::kSimplex) {
+    if (options.box_conditions == CertifyOptions::BoxConditions::kPolya) {
+      ThrowInputError(kSource, "box_conditions", "the box Polya conditions are for parameter boxes; a polytope takes "
+                                                 "its own Polya conditions (affine or poly:G with a Polya order)");
+    }
     if (options.lyapunov.kind != LyapunovClass::Kind::kConstant) return CertifyPolytope(model, solver, options);
     // A(alpha) = sum_i alpha_i A_i as a linear function of the weights, the
     // vertices as samples: a constant P that works there works everywhere.
@@ -272,6 +279,7 @@ CertifyReport CertifyModel(const LpvModel& model, LmiSolver& solver, const Certi
     Finish(&report, options.decay_rate);
     return report;
   }
+  if (options.box_conditions == CertifyOptions::BoxConditions::kPolya) return CertifyBoxPolya(model, solver, options);
   const MatrixFunctionPtr A = MakeFunction(a, model.parameters().size());
   return Certify(*A, model.parameters(), solver, options, IsMultiAffine(a));
 }

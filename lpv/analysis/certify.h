@@ -50,9 +50,16 @@ struct CertifyOptions {
   int min_axis_samples = 5;
   /// LMI solves with added samples before giving up (>= 1).
   int max_rounds = 12;
-  /// Polya order d >= 0 of a parameter-dependent P on a polytope
-  /// (simplex_lyapunov.h); ignored for parameter boxes.
+  /// Polya order d >= 0: of a parameter-dependent P on a polytope
+  /// (simplex_lyapunov.h), or the degree elevation of the box conditions
+  /// (box_polya.h) when box_conditions is kPolya; otherwise unused.
   int polya_order = 0;
+  /// How a box model is certified over the whole set: kRefinement (sample
+  /// points, then the cell refinement of whole_set_check.h; any A), or
+  /// kPolya (Bernstein coefficient conditions of box_polya.h; polynomial A
+  /// and the constant, affine and poly:G classes only, no sampling).
+  enum class BoxConditions { kRefinement, kPolya };
+  BoxConditions box_conditions = BoxConditions::kRefinement;
   /// Solver options. solve.warm_start, when set and of the size of the
   /// margin form's decision vector, starts the first margin solve there (it
   /// is never passed to the feasibility form).
@@ -69,11 +76,13 @@ enum class CertificateGuarantee {
   kWholeSetRefinement,  ///< every point of the box: cell refinement closed
   kWholeSetConvexity,   ///< every point: vertex conditions and convexity
   kWholeSetPolya,       ///< every point of the simplex: Polya coefficient conditions
+  kWholeSetBoxPolya,    ///< every point of the box: Bernstein (Polya) coefficient conditions
   kSamplesOnly,         ///< only the sample points (the verdict is then unknown)
   kNone,                ///< no certificate
 };
 /// "whole-set (cell refinement)", "whole-set (vertex convexity)",
-/// "whole-set (Polya coefficients)", "sample points only", "none".
+/// "whole-set (Polya coefficients)", "whole-set (Bernstein coefficients on
+/// the box)", "sample points only", "none".
 const char* CertificateGuaranteeName(CertificateGuarantee g);
 
 /// The outcome of Certify.
@@ -101,6 +110,9 @@ struct CertifyReport {
   /// The initial sample axes (per parameter; the whole-set check's first
   /// partition); empty for a polytope.
   std::vector<std::vector<double>> axes;
+  /// Box Polya conditions: the number of Bernstein coefficient LMIs (P's
+  /// and the derivative condition's over all rate vertices); 0 otherwise.
+  std::size_t bernstein_coefficients = 0;
   int rounds = 0;  ///< LMI rounds (sample sets)
   int solves = 0;  ///< LMI solver calls
   double solve_seconds = 0.0;
@@ -124,7 +136,9 @@ CertifyReport Certify(const MatrixFunction& A, const ParameterSet& parameters, L
 
 /// Certifies a model's A: a polytope (constant class by vertex convexity;
 /// affine and poly:G by the Polya relaxation of simplex_lyapunov.h), a
-/// constant A, or a polynomial/gridded A over the model's parameters.
+/// constant A, or a polynomial/gridded A over the model's parameters (with
+/// options.box_conditions kPolya: by box_polya.h, which throws InputError
+/// for a model or class it does not take).
 CertifyReport CertifyModel(const LpvModel& model, LmiSolver& solver, const CertifyOptions& options);
 
 /// The vertex check of a constant P (vertex convexity): P > 0 and

@@ -18,6 +18,14 @@ Json PointJson(const FrozenPointReport& p) {
   j["rho"] = VectorJson(p.rho);
   j["spectral_abscissa"] = NumberOrNull(p.spectral_abscissa);
   j["min_damping"] = NumberOrNull(p.min_damping);
+  Json modes = Json::array();
+  for (const Mode& m : p.modes) {
+    modes.push_back({{"re", NumberOrNull(m.eigenvalue.real())},
+                     {"im", NumberOrNull(m.eigenvalue.imag())},
+                     {"damping", NumberOrNull(m.damping)},
+                     {"natural_frequency", NumberOrNull(m.natural_frequency)}});
+  }
+  j["modes"] = modes;
   return j;
 }
 
@@ -82,6 +90,7 @@ Json CertifyReportJson(const CertifyReport& report, double decay) {
   j["solver_status"] = SolverStatusName(report.solver_status);
   j["solve_seconds"] = report.solve_seconds;
   j["samples"] = report.samples.size();
+  if (report.bernstein_coefficients > 0) j["bernstein_coefficients"] = report.bernstein_coefficients;
   Json rates = Json::array();
   for (const Eigen::VectorXd& v : report.rate_vertices) rates.push_back(VectorJson(v));
   j["rate_vertices"] = rates;
@@ -96,6 +105,9 @@ Json CertifyReportJson(const CertifyReport& report, double decay) {
   frozen["subdivisions"] = report.frozen.subdivisions;
   frozen["worst_abscissa"] = PointJson(report.frozen.worst_abscissa);
   frozen["worst_damping"] = PointJson(report.frozen.worst_damping);
+  Json nodes = Json::array();
+  for (const FrozenPointReport& p : report.frozen.nodes) nodes.push_back(PointJson(p));
+  frozen["nodes"] = nodes;
   Json unstable = Json::array();
   for (const FrozenPointReport& p : report.frozen.unstable) unstable.push_back(p.label);
   frozen["unstable"] = unstable;

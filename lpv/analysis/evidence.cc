@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "lpv/analysis/box_polya.h"
 #include "lpv/analysis/certify_json.h"
 #include "lpv/analysis/symmetric_eigen.h"
 #include "lpv/analysis/sample_points.h"
@@ -305,6 +306,7 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
   const std::string convexity = CertificateGuaranteeName(CertificateGuarantee::kWholeSetConvexity);
   const std::string refinement = CertificateGuaranteeName(CertificateGuarantee::kWholeSetRefinement);
   const std::string polya = CertificateGuaranteeName(CertificateGuarantee::kWholeSetPolya);
+  const std::string box_polya = CertificateGuaranteeName(CertificateGuarantee::kWholeSetBoxPolya);
   std::ostringstream s;
   if (package.guarantee == convexity) {
     if (!constant_p || !(system.polytope || system.vertex_convexity)) {
@@ -353,6 +355,22 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
     check.passed = p.passed;
     check.margin = p.margin;
     s << " by " << p.coefficients << " Polya coefficients: margin " << FormatNumber(p.margin);
+  } else if (package.guarantee == box_polya && !system.polytope) {
+    if (system.polynomial.empty()) return fail("Bernstein coefficient conditions need a polynomial A over the box");
+    if (!package.basis.functions.empty()) return fail("Bernstein coefficient conditions take no basis functions");
+    for (std::size_t j = 0; j < d; ++j) {
+      if (package.basis.depends[j] && !system.parameters[j].rate().bounded()) {
+        return fail("P depends on a parameter whose rate is unbounded");
+      }
+    }
+    const int order = settings.value("polya_order", 0);
+    if (order < 0 || order > 12) return fail("invalid recorded polya_order");
+    const BoxPolyaData data = BuildBoxPolyaData(system.polynomial, system.parameters, package.basis, order,
+                                                package.decay, RateVertices(package.basis, system.parameters));
+    const BoxPolyaCheck p = CheckBoxPolyaCertificate(data, package.P);
+    check.passed = p.passed;
+    check.margin = p.margin;
+    s << " by " << p.coefficients << " Bernstein coefficients over the box: margin " << FormatNumber(p.margin);
   } else {
     return fail("the guarantee '" + package.guarantee + "' does not apply to this system");
   }

@@ -22,6 +22,7 @@
 #include "lpv/analysis/certify.h"
 #include "lpv/analysis/matrix_function.h"
 #include "lpv/model/parameter.h"
+#include "lpv/model/parameter_matrix.h"
 
 namespace lpv {
 
@@ -89,6 +90,9 @@ struct EvidenceSystem {
   /// Box: A is multi-affine (or constant), so a constant P may be checked at
   /// the corners alone.
   bool vertex_convexity = false;
+  /// Box: A's polynomial terms when A is polynomial or constant (the data of
+  /// the box Polya conditions, box_polya.h); empty otherwise.
+  std::vector<PolynomialTerm> polynomial;
 };
 
 /// The independent re-check of a recorded certificate (no LMI is solved):

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lpv/analysis/certify.h"
 #include "lpv/core/error.h"
 
 namespace lpv {
@@ -29,6 +30,23 @@ void PullInsideUnitBounds(const LmiProblem& problem, const std::vector<VariableI
     problem.SetVariableValue(constant[k], X, x);
   }
   for (VariableId v : scaled) problem.SetVariableValue(v, (1.0 - kShift) * problem.VariableValue(v, *x), x);
+}
+
+bool SolveCoefficientForm(const LmiProblem& problem, bool margin, VariableId t, LmiSolver& solver,
+                          const LmiSolveOptions& options, CertifyReport* report, LmiSolution* solution) {
+  LmiSolveOptions solve = options;
+  if (!margin || (solve.warm_start != nullptr && solve.warm_start->x.size() != problem.num_scalars())) {
+    solve.warm_start = nullptr;
+  }
+  *solution = solver.Solve(problem, solve);
+  if (margin) report->margin_solution = std::make_shared<const LmiSolution>(*solution);
+  ++report->solves;
+  report->solver = solution->solver;
+  report->solver_status = solution->status;
+  if (solution->x.size() != problem.num_scalars()) return false;
+  if (!margin) return true;
+  report->lmi_margin = solution->x(problem.variable(t).offset);
+  return report->lmi_margin > 0.0;
 }
 
 std::string RateLabel(const Eigen::VectorXd& v) {

@@ -39,6 +39,7 @@
 #include "lpv/analysis/lyapunov_basis.h"
 #include "lpv/analysis/matrix_function.h"
 #include "lpv/lmi/lmi_problem.h"
+#include "lpv/lmi/lmi_solver.h"
 
 namespace lpv {
 
@@ -103,6 +104,18 @@ LyapunovLmi BuildLyapunovLmi(const MatrixFunction& A, const LyapunovBasis& basis
 void PullInsideUnitBounds(const LmiProblem& problem, const std::vector<VariableId>& constant,
                           const std::vector<VariableId>& scaled, double kappa, Eigen::VectorXd* x,
                           const std::vector<double>& weights = {});
+
+struct CertifyReport;
+
+/// One solve of a coefficient-condition form (the Polya conditions on a
+/// simplex or a box): the warm start of `options` is used only for the
+/// margin form and only when it fits the problem. Records the solve in
+/// `report` (solves, solver, solver_status; for the margin form also
+/// margin_solution and lmi_margin = t*). Returns false when the solver gave
+/// no point of the problem's size or, in the margin form, t* <= 0; the
+/// caller then goes on to the next form.
+bool SolveCoefficientForm(const LmiProblem& problem, bool margin, VariableId t, LmiSolver& solver,
+                          const LmiSolveOptions& options, CertifyReport* report, LmiSolution* solution);
 
 /// "rate=(-0.9, 2)": a rate vertex for LMI names.
 std::string RateLabel(const Eigen::VectorXd& v);

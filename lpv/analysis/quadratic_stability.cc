@@ -49,8 +49,8 @@ FrozenPointSet PolynomialCorners(const LpvModel& model, const std::string& sourc
                             std::to_string(term.exponents[j]) + " in '" + names[j] +
                             "'; a constant-P condition at finitely many points covers the whole "
                             "parameter set only when A has degree <= 1 in each parameter "
-                            "(multi-affine); higher degrees need multi-convexity or Polya "
-                            "relaxations (not implemented yet)");
+                            "(multi-affine); for higher degrees use `lpv certify --whole-set polya` "
+                            "(Bernstein coefficient conditions) or its cell refinement");
       }
       if (term.exponents[j] == 1) depends[j] = true;
     }

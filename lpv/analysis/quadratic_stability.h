@@ -86,7 +86,8 @@ inline constexpr int kMaxCornerParameters = 20;
 /// Throws InputError (source `source`, or "LPV model '<name>'" when empty;
 /// field "A.affine") when a polynomial A has degree >= 2 in some parameter
 /// (the message names the monomial and the parameter: a whole-set condition
-/// then needs multi-convexity or Polya relaxations, not implemented yet), or
+/// then needs the Bernstein conditions of box_polya.h or the cell refinement
+/// of certify.h, which this vertex LMI does not form), or
 /// when it depends on more than kMaxCornerParameters parameters.
 FrozenPointSet ConstantLyapunovPoints(const LpvModel& model, const std::string& source = "");
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "lpv/analysis/box_polya.h"
 #include "lpv/core/error.h"
 
 namespace lpv {
@@ -190,9 +191,13 @@ SearchResult BracketSearch(const std::function<CertifyReport(double)>& certify, 
   return result;
 }
 
-SearchResult Search(const MatrixFunction& A, const ParameterSet& parameters, LmiSolver& solver,
-                    const SearchTarget& target, const SearchOptions& options, bool vertex_convexity) {
-  options.Check();
+namespace {
+
+// Certification of A over a (rate- or range-changed) parameter set.
+using CertifyAt = std::function<CertifyReport(const ParameterSet&, const CertifyOptions&)>;
+
+SearchResult SearchWith(const CertifyAt& certify_at, const MatrixFunction& A, const ParameterSet& parameters,
+                        const SearchTarget& target, const SearchOptions& options) {
   SearchResult result;
   switch (target.kind) {
     case SearchTarget::Kind::kRate:
@@ -212,16 +217,19 @@ SearchResult Search(const MatrixFunction& A, const ParameterSet& parameters, Lmi
         once.max_evaluations = 1;
         result = BracketSearch(
             [&](double nu) {
-              return Certify(A, WithSymmetricRate(parameters, only, nu), solver, options.certify, vertex_convexity);
+              return certify_at(WithSymmetricRate(parameters, only, nu), options.certify);
             },
             start, 0.0, options.upper_limit, once);
         result.rate_independent = true;
         if (result.has_certified) {
           result.certified = options.upper_limit;
+          result.summary = "certified at every rate up to the search limit " + Format(options.upper_limit) +
+                           " after 1 evaluation";
         } else {
           // Not even rate 0 (the verdict is the same at every rate).
           result.has_not_certified = true;
           result.not_certified = 0.0;
+          result.summary = "not certified at any rate after 1 evaluation";
         }
         result.summary += " (constant P: the verdict does not depend on the rate)";
         break;
@@ -230,7 +238,7 @@ SearchResult Search(const MatrixFunction& A, const ParameterSet& parameters, Lmi
                                  [&](double nu, const LmiSolution* warm) {
                                    CertifyOptions o = options.certify;
                                    o.solve.warm_start = warm;
-                                   return Certify(A, WithSymmetricRate(parameters, only, nu), solver, o, vertex_convexity);
+                                   return certify_at(WithSymmetricRate(parameters, only, nu), o);
                                  },
                                  options.warm_start),
                              start, 0.0, options.upper_limit, options);
@@ -247,7 +255,7 @@ SearchResult Search(const MatrixFunction& A, const ParameterSet& parameters, Lmi
                                  [&](double s, const LmiSolution* warm) {
                                    CertifyOptions o = options.certify;
                                    o.solve.warm_start = warm;
-                                   return Certify(A, WithRange(parameters, index, s), solver, o, vertex_convexity);
+                                   return certify_at(WithRange(parameters, index, s), o);
                                  },
                                  // The samples move with the range: the previous
                                  // optimum is a poorer start than the default
@@ -259,7 +267,7 @@ SearchResult Search(const MatrixFunction& A, const ParameterSet& parameters, Lmi
     case SearchTarget::Kind::kDecay: {
       CertifyOptions certify = options.certify;
       certify.decay_rate = 0.0;
-      const CertifyReport first = Certify(A, parameters, solver, certify, vertex_convexity);
+      const CertifyReport first = certify_at(parameters, certify);
       // No decay rate beyond the slowest frozen mode can be certified.
       const double slowest = -first.frozen.worst_abscissa.spectral_abscissa;
       const double upper = slowest > 0.0 ? slowest : 0.0;
@@ -268,7 +276,7 @@ SearchResult Search(const MatrixFunction& A, const ParameterSet& parameters, Lmi
                                    CertifyOptions o = options.certify;
                                    o.decay_rate = alpha;
                                    o.solve.warm_start = warm;
-                                   return Certify(A, parameters, solver, o, vertex_convexity);
+                                   return certify_at(parameters, o);
                                  },
                                  options.warm_start),
                              upper, 0.0, upper, options);
@@ -277,6 +285,20 @@ SearchResult Search(const MatrixFunction& A, const ParameterSet& parameters, Lmi
   }
   result.target = target;
   return result;
+}
+
+}  // namespace
+
+SearchResult Search(const MatrixFunction& A, const ParameterSet& parameters, LmiSolver& solver,
+                    const SearchTarget& target, const SearchOptions& options, bool vertex_convexity) {
+  options.Check();
+  if (options.certify.box_conditions == CertifyOptions::BoxConditions::kPolya) {
+    ThrowInputError("search", "box_conditions",
+                    "the box Polya conditions need A's polynomial terms: search the model (SearchModel)");
+  }
+  return SearchWith(
+      [&](const ParameterSet& p, const CertifyOptions& o) { return Certify(A, p, solver, o, vertex_convexity); }, A,
+      parameters, target, options);
 }
 
 SearchResult SearchModel(const LpvModel& model, LmiSolver& solver, const SearchTarget& target,
@@ -320,6 +342,16 @@ SearchResult SearchModel(const LpvModel& model, LmiSolver& solver, const SearchT
     return result;
   }
   const MatrixFunctionPtr A = MakeFunction(model.a(), model.parameters().size());
+  if (options.certify.box_conditions == CertifyOptions::BoxConditions::kPolya) {
+    if (!BoxPolyaApplies(model)) CertifyBoxPolya(model, solver, options.certify);  // throws its InputError
+    const std::vector<PolynomialTerm> terms = BoxPolynomialTerms(model.a(), model.parameters().size());
+    const std::string source = "LPV model '" + model.name() + "'";
+    return SearchWith(
+        [&](const ParameterSet& p, const CertifyOptions& o) {
+          return CertifyBoxPolynomial(terms, p, solver, o, source);
+        },
+        *A, model.parameters(), target, options);
+  }
   return Search(*A, model.parameters(), solver, target, options, IsMultiAffine(model.a()));
 }
 

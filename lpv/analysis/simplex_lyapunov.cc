@@ -228,35 +228,17 @@ CertifyReport CertifyPolytope(const LpvModel& model, LmiSolver& solver, const Ce
         problem.AddLmi("derivative coefficient", b, margin ? 0.0 : 1.0);
       }
     }
+    if (margin) AddMarginObjective(problem, t, 2.0 * largest_a + 2.0 * options.decay_rate + 1.0 + 2.0 * nu * g);
+    LmiSolution solution;
+    if (!SolveCoefficientForm(problem, margin, t, solver, options.solve, &report, &solution)) continue;
     if (margin) {
-      const double cap = 2.0 * largest_a + 2.0 * options.decay_rate + 1.0 + 2.0 * nu * g;
-      problem.AddLmi("t <= cap", LmiExpression::Constant(cap * Eigen::MatrixXd::Ones(1, 1)) -
-                                     problem.Scaled(t, Eigen::MatrixXd::Ones(1, 1)));
-      Eigen::VectorXd objective = Eigen::VectorXd::Zero(problem.num_scalars());
-      objective(problem.variable(t).offset) = -1.0;
-      problem.SetObjective(objective);
-    }
-    LmiSolveOptions solve = options.solve;
-    if (!margin || (solve.warm_start != nullptr && solve.warm_start->x.size() != problem.num_scalars())) {
-      solve.warm_start = nullptr;
-    }
-    LmiSolution solution = solver.Solve(problem, solve);
-    if (margin) report.margin_solution = std::make_shared<const LmiSolution>(solution);
-    ++report.solves;
-    report.solver = solution.solver;
-    report.solver_status = solution.status;
-    if (solution.x.size() != problem.num_scalars()) continue;
-    if (margin) {
-      const double t_star = solution.x(problem.variable(t).offset);
-      report.lmi_margin = t_star;
-      if (!(t_star > 0.0)) continue;
       // Pulled inside its coefficient bounds (CSDP returns the active
       // P coefficient <= I violated by ~1e-8): the identity is
       // sum_k Multinomial(e_k) alpha^{e_k} I on the simplex.
       std::vector<double> identity;
       for (const Exponent& e : exponents) identity.push_back(Multinomial(e));
       PullInsideUnitBounds(problem, vars, {}, options.condition_bound, &solution.x, identity);
-      solution.x(problem.variable(t).offset) = 0.5 * t_star;
+      solution.x(problem.variable(t).offset) = 0.5 * report.lmi_margin;
     }
     report.lmi_verdict = Verify(problem, solution, options.verdict);
     if (report.lmi_verdict.verdict != Verdict::kFeasible) continue;

@@ -34,7 +34,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: lpv certify FILE [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] "
-    "[--condition-bound K] [--solver ipopt|csdp] [--max-cells N] [--polya D] [--table TABLE.json]\n"
+    "[--condition-bound K] [--solver ipopt|csdp] [--max-cells N] [--polya D] [--whole-set refinement|polya]\n"
+    "       [--table TABLE.json]"
     "       [--evidence DIR] [--json]\n"
     "       lpv certify lesson [--nodes 0,0.5,1] [--rate 0.9] [--no-search] [same options]";
 
@@ -63,6 +64,10 @@ int RunCertify(const Args& args) {
   std::optional<TableMarginReport> margins;
   CertifyReport report;
   if (table_path) {
+    if (setup.options.box_conditions == CertifyOptions::BoxConditions::kPolya) {
+      throw UsageError{"--whole-set polya needs a polynomial A: a loop with a gain table (piecewise multilinear K) "
+                       "is certified by the cell refinement"};
+    }
     table_bytes = ReadInputFile(*table_path, "gain table file");
     const GainTable table = GainTable::FromJson(table_bytes, *table_path);
     const MatrixFunctionPtr closed = ClosedLoopFunction(problem.model, table, path);

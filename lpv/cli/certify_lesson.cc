@@ -57,6 +57,10 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
   }
   const double rate = parsed.Number("--rate", 0.0, 1e6).value_or(lesson::kScheduleRateLimit);
   const CertifySetup setup = ParseCertifySetup(parsed);
+  if (setup.options.box_conditions == CertifyOptions::BoxConditions::kPolya) {
+    throw UsageError{"--whole-set polya needs a polynomial A; the lesson's loop (rational in rho, with an "
+                     "interpolated gain table) is certified by the cell refinement"};
+  }
   std::vector<LyapunovClass> classes;
   if (parsed.Has("--lyapunov")) {
     classes.push_back(setup.options.lyapunov);

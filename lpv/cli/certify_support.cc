@@ -25,7 +25,7 @@ void PrintPoint(std::ostream& out, const char* what, const FrozenPointReport& p)
 }  // namespace
 
 std::set<std::string> CertifyValuedOptions() {
-  return {"--lyapunov", "--decay", "--condition-bound", "--solver", "--max-cells", "--evidence", "--polya"};
+  return {"--lyapunov", "--decay", "--condition-bound", "--solver", "--max-cells", "--evidence", "--polya", "--whole-set"};
 }
 
 CertifySetup ParseCertifySetup(const ParsedOptions& parsed) {
@@ -38,6 +38,13 @@ CertifySetup ParseCertifySetup(const ParsedOptions& parsed) {
   if (auto v = parsed.Number("--condition-bound", 1.0, inf, true)) setup.options.condition_bound = *v;
   if (auto v = parsed.Integer("--max-cells", 1, 100000000)) setup.options.whole_set.max_cells = *v;
   if (auto v = parsed.Integer("--polya", 0, 12)) setup.options.polya_order = static_cast<int>(*v);
+  if (auto text = parsed.Text("--whole-set")) {
+    if (*text == "polya") {
+      setup.options.box_conditions = CertifyOptions::BoxConditions::kPolya;
+    } else if (*text != "refinement") {
+      throw UsageError{"--whole-set must be refinement or polya (got '" + *text + "')"};
+    }
+  }
   if (auto text = parsed.Text("--solver")) {
     if (*text != "ipopt" && *text != "csdp") {
       throw UsageError{"--solver must be ipopt or csdp (got '" + *text + "')"};
@@ -72,19 +79,42 @@ void PrintCertifyReport(std::ostream& out, const std::string& name, const Certif
         << Fixed(report.p_min, 4) << " I <= P <= " << Fixed(report.p_max, 4) << " I)\n";
     out << "  certified decay rate of |x|: " << Fixed(report.certified_decay_rate, 6) << " 1/s\n";
   }
-  out << "  LMI: " << report.samples.size() << " sample point" << (report.samples.size() == 1 ? "" : "s")
-      << ", " << report.rounds << " round" << (report.rounds == 1 ? "" : "s") << ", "
+  out << "  LMI: ";
+  if (report.bernstein_coefficients > 0 && report.verdict != Verdict::kInfeasible) {
+    out << report.bernstein_coefficients << " Bernstein coefficient conditions (no sampling)";
+  } else {
+    out << report.samples.size() << " sample point" << (report.samples.size() == 1 ? "" : "s");
+  }
+  out << ", " << report.rounds << " round" << (report.rounds == 1 ? "" : "s") << ", "
       << report.solves << " solve" << (report.solves == 1 ? "" : "s") << " (" << report.solver
       << ", " << Fixed(report.solve_seconds, 3) << " s), last margin t* " << Fixed(report.lmi_margin, 6)
       << "\n";
   out << "  LMI check: " << report.lmi_verdict.summary << "\n";
   if (report.whole_set.cells > 0) out << "  whole set: " << report.whole_set.summary << "\n";
-  out << "  frozen: " << (report.frozen.stable ? "stable" : "UNSTABLE") << " at all "
-      << report.frozen.points << " points of the dense set";
-  if (!report.frozen.stable) out << " (not: " << report.frozen.unstable.size() << " or more points)";
-  out << "\n";
+  if (report.frozen.stable) {
+    out << "  frozen: stable at all " << report.frozen.points << " points of the dense set\n";
+  } else {
+    out << "  frozen: UNSTABLE at " << report.frozen.unstable.size() << " of the " << report.frozen.points
+        << " points of the dense set\n";
+  }
   PrintPoint(out, "worst abscissa", report.frozen.worst_abscissa);
   PrintPoint(out, "worst damping", report.frozen.worst_damping);
+  // The modes at the nodes (eigenvalue, damping ratio, natural frequency).
+  constexpr std::size_t kShownNodes = 12;
+  for (std::size_t i = 0; i < report.frozen.nodes.size() && i < kShownNodes; ++i) {
+    const FrozenPointReport& p = report.frozen.nodes[i];
+    out << "  modes at " << p.label << ":";
+    for (const Mode& m : p.modes) {
+      if (m.eigenvalue.imag() < 0.0) continue;  // one of each conjugate pair
+      out << " " << Fixed(m.eigenvalue.real());
+      if (m.eigenvalue.imag() > 0.0) out << " +- " << Fixed(m.eigenvalue.imag()) << "i";
+      out << " (zeta " << Fixed(m.damping, 3) << ", wn " << Fixed(m.natural_frequency) << " rad/s)";
+    }
+    out << "\n";
+  }
+  if (report.frozen.nodes.size() > kShownNodes) {
+    out << "  (modes at " << report.frozen.nodes.size() - kShownNodes << " more nodes in --json)\n";
+  }
 }
 
 }  // namespace lpv::cli

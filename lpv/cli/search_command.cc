@@ -28,12 +28,13 @@ namespace {
 constexpr const char* kUsage =
     "usage: lpv search FILE --over rate|rate:NAME|range:NAME|decay [--tol T] "
     "[--max-evaluations N] [--no-warm-start] [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] [--condition-bound K] "
-    "[--solver ipopt|csdp] [--max-cells N] [--json]";
+    "[--solver ipopt|csdp] [--max-cells N] [--polya D] [--whole-set refinement|polya] [--json]";
 
 }  // namespace
 
 int RunSearch(const Args& args) {
   std::set<std::string> valued = CertifyValuedOptions();
+  valued.erase("--evidence");  // a search packages nothing: refused, not ignored
   valued.insert({"--over", "--tol", "--max-evaluations"});
   const ParsedOptions parsed(args, {"--json", "--no-warm-start"}, valued, kUsage);
   parsed.RequirePositional(1, "FILE");

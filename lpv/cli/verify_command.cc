@@ -72,6 +72,10 @@ EvidenceSystem RebuildSystem(const EvidencePackage& package, const std::string& 
     }
     system.parameters = model.parameters();
     system.vertex_convexity = IsMultiAffine(model.a());
+    if (model.a().form() == ParameterMatrix::Form::kPolynomial) system.polynomial = model.a().terms();
+    if (model.a().form() == ParameterMatrix::Form::kConstant) {
+      system.polynomial = {{std::vector<int>(model.parameters().size(), 0), model.a().matrices().front()}};
+    }
     system.A = MakeFunction(model.a(), model.parameters().size());
     return system;
   }

@@ -36,7 +36,7 @@ bool ScaledStage::Build(const PathShape& shape, const BarrierPoint& base) {
   if (box) {
     slack_lo_ = shape.box - base.u.head(nv).array();
     slack_hi_ = shape.box + base.u.head(nv).array();
-    if (!(slack_lo_.minCoeff() > 0.0) || !(slack_hi_.minCoeff() > 0.0)) return false;
+    if (nv > 0 && (!(slack_lo_.minCoeff() > 0.0) || !(slack_hi_.minCoeff() > 0.0))) return false;
     rows += 2 * nv;
   }
   if (rows < nu) return false;

@@ -5,6 +5,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -81,6 +84,64 @@ TEST(CertifyCommandTest, HumanReportNamesVerdictGuaranteeAndFrozenCheck) {
   EXPECT_THAT(r.out, HasSubstr("certify 'spring with scheduled stiffness': feasible"));
   EXPECT_THAT(r.out, HasSubstr("guarantee: whole-set (vertex convexity)"));
   EXPECT_THAT(r.out, HasSubstr("frozen: stable"));
+  // The modes at the nodes: spring.json's A(rho) = [[0, 1], [-(2 + rho), -0.5]]
+  // has lambda = -0.25 +- i sqrt(2 + rho - 0.0625): at rho = 0, wn = sqrt(2)
+  // and zeta = 0.25 / sqrt(2).
+  EXPECT_THAT(r.out, HasSubstr("modes at rho=0: -0.25 +- 1.392i (zeta 0.177, wn 1.414 rad/s)"));
+  const nlohmann::json j = nlohmann::json::parse(RunLpv("certify " + ProblemPath("spring.json") + " --json").out);
+  const nlohmann::json& node = j["frozen_check"]["nodes"][0];
+  ASSERT_EQ(node["modes"].size(), 2u);
+  EXPECT_NEAR(node["modes"][0]["natural_frequency"].get<double>(), std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(node["modes"][0]["damping"].get<double>(), 0.25 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(std::abs(node["modes"][0]["im"].get<double>()), std::sqrt(2.0 - 0.0625), 1e-12);
+}
+
+TEST(CertifyCommandTest, BoxPolyaConditionsCertifyWithoutSamplingAndReverify) {
+  const std::string dir = testing_support::ScratchPath("ev_box_polya");
+  std::filesystem::remove_all(dir);
+  const CliResult r = RunLpv("certify " + ProblemPath("affine_two_parameter.json") +
+                             " --lyapunov affine --whole-set polya --polya 1 --evidence " + dir + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["verdict"], "feasible");
+  EXPECT_EQ(j["guarantee"], "whole-set (Bernstein coefficients on the box)");
+  EXPECT_GT(j["bernstein_coefficients"].get<int>(), 0);
+  EXPECT_EQ(j["whole_set"]["outcome"], "not run");
+  // lpv verify recomputes the coefficients from the model and the P_k.
+  const CliResult v = RunLpv("verify " + dir + " --json");
+  ASSERT_EQ(v.status, 0) << v.err;
+  const nlohmann::json vj = nlohmann::json::parse(v.out);
+  EXPECT_TRUE(vj["verified"].get<bool>()) << vj.dump();
+  EXPECT_DOUBLE_EQ(vj["margin"].get<double>(), j["margin"].get<double>());
+  // A changed certificate matrix fails the re-check.
+  nlohmann::json doc = nlohmann::json::parse(testing_support::ReadTextFile(dir + "/evidence.json"));
+  doc["result"]["certificate"]["P"][1][0][0] = doc["result"]["certificate"]["P"][1][0][0].get<double>() + 0.5;
+  std::ofstream(dir + "/evidence.json") << doc.dump();
+  const nlohmann::json tampered = nlohmann::json::parse(RunLpv("verify " + dir + " --json").out);
+  EXPECT_FALSE(tampered["verified"].get<bool>()) << tampered.dump();
+  // The human report counts coefficient conditions, not sample points.
+  const CliResult h = RunLpv("certify " + ProblemPath("spring.json") + " --lyapunov affine --whole-set polya");
+  ASSERT_EQ(h.status, 0) << h.err;
+  EXPECT_THAT(h.out, HasSubstr("guarantee: whole-set (Bernstein coefficients on the box)"));
+  EXPECT_THAT(h.out, HasSubstr("Bernstein coefficient conditions (no sampling)"));
+}
+
+TEST(CertifyCommandTest, FrozenInstabilityIsCountedInTheHumanReport) {
+  // x' = (rho - 0.5) x on [0, 1]: unstable on (0.5, 1] only.
+  const std::string file = testing_support::ScratchPath("frozen_unstable_part.json");
+  std::ofstream(file) << R"({"format": "lpv-problem/1", "name": "half unstable",
+    "parameters": [{"name": "rho", "unit": "1", "min": 0, "max": 1, "rate": 1, "grid": [0, 0.5, 1]}],
+    "A": {"affine": {"1": [[-0.5]], "rho": [[1]]}}})";
+  const CliResult r = RunLpv("certify " + file);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const CliResult j = RunLpv("certify " + file + " --json");
+  const nlohmann::json doc = nlohmann::json::parse(j.out);
+  const std::size_t points = doc["frozen_check"]["points"].get<std::size_t>();
+  const std::size_t unstable = doc["frozen_check"]["unstable"].size();
+  ASSERT_GT(unstable, 0u);
+  ASSERT_LT(unstable, points);
+  EXPECT_THAT(r.out, HasSubstr("frozen: UNSTABLE at " + std::to_string(unstable) + " of the " +
+                               std::to_string(points) + " points"));
 }
 
 TEST(CertifyCommandTest, BadUsageAndInputExitWithStatus2) {
@@ -94,7 +155,15 @@ TEST(CertifyCommandTest, BadUsageAndInputExitWithStatus2) {
         std::string("certify /nonexistent/file.json"),
         // A parameter-dependent P on a polytope whose weights move arbitrarily fast.
         "certify " + ProblemPath("catalog/feasp_polytope.json") + " --lyapunov affine",
-        "certify " + spring + " --polya -1"}) {
+        "certify " + spring + " --polya -1", "certify " + spring + " --whole-set bernstein",
+        // The box Polya conditions need a polynomial A over a box.
+        "certify " + spring + " --whole-set polya --table " + ProblemPath("gridded_pitch_axis_table.json"),
+        "certify " + ProblemPath("gridded_pitch_axis.json") + " --whole-set polya",
+        "certify " + ProblemPath("polytope_two_vertex.json") + " --whole-set polya",
+        "certify " + spring + " --whole-set polya --lyapunov basis:rho^2",
+        "certify lesson --whole-set polya --no-search",
+        // A search writes no evidence package: refused, not ignored.
+        "search " + spring + " --over rate --evidence /tmp/lpv_search_evidence"}) {
     const CliResult r = RunLpv(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out << r.err;
     EXPECT_FALSE(r.err.empty()) << args;

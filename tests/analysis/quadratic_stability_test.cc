@@ -104,7 +104,7 @@ TEST(QuadraticStabilityPointsTest, QuadraticDependenceIsRejectedNamingTheMonomia
   const std::string message = InputErrorOf([&] { ConstantLyapunovPoints(problem.model, path); });
   EXPECT_THAT(message,
               HasSubstr(path + ": A.affine: the monomial 'th3*th3' has degree 2 in 'th3'"));
-  EXPECT_THAT(message, HasSubstr("multi-convexity or Polya relaxations (not implemented yet)"));
+  EXPECT_THAT(message, HasSubstr("--whole-set polya"));
   // Without a source the model is named.
   EXPECT_THAT(InputErrorOf([&] { ConstantLyapunovPoints(problem.model); }),
               HasSubstr("LPV model 'two-parameter polynomial model with a cross term': A.affine"));

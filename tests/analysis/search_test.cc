@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "lpv/analysis/box_polya.h"
 #include "lpv/core/error.h"
 #include "lpv/lmi/ipopt_solver.h"
 #include "lpv/model/problem_file.h"
@@ -117,6 +118,54 @@ TEST(SearchTest, RangeAndDecaySearches) {
   ASSERT_TRUE(range.has_not_certified);
   EXPECT_GT(range.certified, 0.0);
   EXPECT_LT(range.certified, 1.0);
+}
+
+TEST(SearchTest, BoxPolyaConditionsDriveRateSearchesOfPolynomialModels) {
+  // pumped_oscillator.json: A affine in k, one parameter. An affine or
+  // quadratic P makes the derivative condition quadratic or cubic in k.
+  // Its Bernstein coefficients are sufficient conditions, so the certified
+  // rate lies below the sampled LMI's limit (the refinement's "not
+  // certified" end, where the sampled LMI is infeasible), and degree
+  // elevation (the Polya order) moves it up towards that limit. Measured
+  // (tolerance 1e-3): affine 1.058 (order 0), 1.129 (order 4) against the
+  // refinement's 1.21; poly:2 1.197, 1.438 against 1.79.
+  const LpvProblem problem = LoadProblemFile(std::string(LPV_SOURCE_DIR) + "/problems/pumped_oscillator.json");
+  auto solver = MakeIpoptSolver();
+  for (const char* lyapunov : {"affine", "poly:2"}) {
+    SearchOptions options;
+    options.certify.lyapunov = LyapunovClass::Parse(lyapunov);
+    options.tolerance = 1e-2;
+    const SearchResult refined = SearchModel(problem.model, *solver, SearchTarget::Parse("rate"), options);
+    ASSERT_TRUE(refined.has_not_certified) << refined.summary;
+    options.certify.box_conditions = CertifyOptions::BoxConditions::kPolya;
+    const SearchResult box = SearchModel(problem.model, *solver, SearchTarget::Parse("rate"), options);
+    ASSERT_TRUE(box.has_certified && box.has_not_certified) << box.summary;
+    EXPECT_EQ(box.best.guarantee, CertificateGuarantee::kWholeSetBoxPolya) << lyapunov;
+    EXPECT_LE(box.certified, refined.not_certified) << lyapunov << ": " << box.summary;
+    options.certify.polya_order = 4;
+    const SearchResult elevated = SearchModel(problem.model, *solver, SearchTarget::Parse("rate"), options);
+    EXPECT_GT(elevated.certified, 1.03 * box.certified) << lyapunov << ": " << elevated.summary;
+    EXPECT_LE(elevated.certified, refined.not_certified) << lyapunov << ": " << elevated.summary;
+    options.certify.polya_order = 0;
+    // The bracket's ends, re-certified with the box conditions.
+    CertifyOptions at = options.certify;
+    const ParameterSet& set = problem.model.parameters();
+    auto with_rate = [&](double nu) {
+      std::vector<Parameter> list = set.parameters();
+      const Parameter& p = list[0];
+      list[0] = Parameter(p.name(), p.unit(), p.min(), p.max(), p.nominal(), RateBound::Symmetric(nu), p.grid());
+      return ParameterSet(list);
+    };
+    const auto terms = problem.model.a().terms();
+    EXPECT_EQ(CertifyBoxPolynomial(terms, with_rate(box.certified), *solver, at).verdict, Verdict::kFeasible);
+    EXPECT_NE(CertifyBoxPolynomial(terms, with_rate(box.not_certified), *solver, at).verdict, Verdict::kFeasible);
+  }
+  // Through the function-only entry point the conditions cannot be formed.
+  SearchOptions options;
+  options.certify.box_conditions = CertifyOptions::BoxConditions::kPolya;
+  EXPECT_THROW(Search(*MakeFunction(problem.model.a(), 1), problem.model.parameters(), *solver,
+                      SearchTarget::Parse("rate"), options),
+               InputError);
 }
 
 TEST(SearchTest, RejectsBadTargets) {

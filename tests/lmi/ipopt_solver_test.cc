@@ -418,6 +418,52 @@ TEST(IpoptSolverTest, UnboundedObjectiveIsDualInfeasible) {
   EXPECT_EQ(sol.status, SolverStatus::kDualInfeasible) << sol.raw_status;
 }
 
+TEST(IpoptSolverTest, ScalarProblemsWithRepeatedAndConstantBlocks) {
+  // The box Polya conditions of box_polya_test's scalar closed form at
+  // orders D - 2 = 4 and 5: 1e-4 <= p <= 1 (each bound D - 1 times) and
+  // -2 b_m p >= t for b_m = -0.3 + m/D - m(m - 1)/(D(D - 1)), m = 0..D,
+  // t <= 5.6. The margin form's optimum is t* = -2 max_m b_m: 0 at D = 6
+  // (b_3 = 0), 1/35 at p = 1 at D = 7. The feasibility form (p >= 1,
+  // -2 b_m p >= 1) at D = 6 holds the block 0 p >= 1 without variables: it
+  // once crashed phase 1, which built a stage with no free variable and
+  // took the least entry of its empty box-slack vector. It is infeasible.
+  for (const int D : {6, 7}) {
+    for (const bool margin : {true, false}) {
+      LmiProblem problem;
+      const VariableId p = problem.AddSymmetric("P", 1);
+      VariableId t;
+      if (margin) t = problem.AddScalar("t");
+      const MatrixXd one = MatrixXd::Ones(1, 1);
+      for (int k = 0; k < D - 1; ++k) {
+        problem.AddLmi("P >= I/kappa", problem.Var(p) - LmiExpression::Constant((margin ? 1e-4 : 1.0) * one));
+        if (margin) problem.AddLmi("P <= I", LmiExpression::Constant(one) - problem.Var(p));
+      }
+      for (int m = 0; m <= D; ++m) {
+        const double b = -0.3 + static_cast<double>(m) / D - static_cast<double>(m * (m - 1)) / (D * (D - 1));
+        LmiExpression e = -2.0 * b * problem.Var(p);
+        if (margin) e -= problem.Scaled(t, one);
+        problem.AddLmi("derivative", e, margin ? 0.0 : 1.0);
+      }
+      if (margin) {
+        problem.AddLmi("t <= cap", LmiExpression::Constant(5.6 * one) - problem.Scaled(t, one));
+        VectorXd c = VectorXd::Zero(problem.num_scalars());
+        c(problem.variable(t).offset) = -1.0;
+        problem.SetObjective(c);
+      }
+      const LmiSolution sol = MakeIpoptSolver()->Solve(problem, {});
+      const std::string where = "D = " + std::to_string(D) + (margin ? ", margin form" : ", feasibility form");
+      if (margin) {
+        ASSERT_EQ(sol.status, SolverStatus::kSolved) << where << ": " << sol.raw_status;
+        EXPECT_NEAR(sol.x(problem.variable(t).offset), D == 7 ? 1.0 / 35.0 : 0.0, 1e-7) << where;
+      } else if (D == 6) {
+        EXPECT_EQ(Verify(problem, sol).verdict, Verdict::kInfeasible) << where << ": " << sol.raw_status;
+      } else {
+        EXPECT_EQ(Verify(problem, sol).verdict, Verdict::kFeasible) << where << ": " << sol.raw_status;
+      }
+    }
+  }
+}
+
 TEST(IpoptSolverTest, InvalidOptionsAndProblemsAreRejected) {
   const auto mp = MakeMarginProblem(RandomPolytope(2, 2, 0.5, 0.3, 1), 10.0, LmiRole::kRequired);
   LmiSolveOptions bad;
