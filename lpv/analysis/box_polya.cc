@@ -226,6 +226,35 @@ BoxPolyaData BuildBoxPolyaData(const std::vector<PolynomialTerm>& terms, const P
     }
   }
 
+  // The same expansion from absolute values: bounds of the sums' terms.
+  std::vector<double> abs_lo(d), abs_width(d), abs_theta_a(d), abs_theta_b(d);
+  for (std::size_t j = 0; j < d; ++j) {
+    abs_lo[j] = std::abs(lo[j]);
+    abs_width[j] = std::abs(width[j]);
+    abs_theta_a[j] = std::abs(theta_a[j]);
+    abs_theta_b[j] = std::abs(theta_b[j]);
+  }
+  ScalarPoly a_abs;
+  for (const PolynomialTerm& t : terms) {
+    const double norm = t.coefficient.norm();
+    for (const auto& [e, c] : Monomial(t.exponents, abs_lo, abs_width)) a_abs[e] += c * norm;
+  }
+  std::vector<ScalarPoly> phi_abs(nk), c_abs(nk);
+  std::vector<std::vector<ScalarPoly>> dphi_abs(nk, std::vector<ScalarPoly>(d));
+  for (std::size_t k = 0; k < nk; ++k) {
+    const Exponent& f = basis.exponents[k];
+    phi_abs[k] = Monomial(f, abs_theta_a, abs_theta_b);
+    c_abs[k] = Times(phi_abs[k], a_abs);
+    for (std::size_t j = 0; j < d; ++j) {
+      if (f[j] == 0) continue;
+      Exponent lowered = f;
+      --lowered[j];
+      ScalarPoly p = Monomial(lowered, abs_theta_a, abs_theta_b);
+      for (auto& [e, s] : p) s *= f[j] / basis.scale(static_cast<Eigen::Index>(j));
+      dphi_abs[k][j] = std::move(p);
+    }
+  }
+
   BoxPolyaData data;
   data.n = static_cast<int>(n);
   data.p_degrees.assign(d, 0);
@@ -240,36 +269,62 @@ BoxPolyaData BuildBoxPolyaData(const std::vector<PolynomialTerm>& terms, const P
     data.p_degrees[j] += polya;
     data.m_degrees[j] += polya;
   }
+  // The longest chain: a power's binomial expansion and its products over
+  // the axes (degree + d), the product phi_k A and its sums (the number of
+  // monomials), the Bernstein weight (2 d divisions and products) and its
+  // sum over the monomials; doubled, plus a constant for the rest.
+  std::size_t monomials = a_poly.size();
+  for (std::size_t k = 0; k < nk; ++k) monomials = std::max(monomials, c_poly[k].size() + phi[k].size());
+  double chain = 32.0 + 4.0 * static_cast<double>(d) + 2.0 * static_cast<double>(monomials);
+  for (std::size_t j = 0; j < d; ++j) chain += 2.0 * data.m_degrees[j];
+  const double eps = std::numeric_limits<double>::epsilon();
+  data.rounding = 2.0 * chain * eps / (1.0 - 2.0 * chain * eps);
   for (const Exponent& m : Indices(data.p_degrees)) {
-    std::vector<double> row(nk);
-    for (std::size_t k = 0; k < nk; ++k) row[k] = BernsteinCoefficient(phi[k], m, data.p_degrees, 0.0);
+    std::vector<double> row(nk), bound(nk);
+    for (std::size_t k = 0; k < nk; ++k) {
+      row[k] = BernsteinCoefficient(phi[k], m, data.p_degrees, 0.0);
+      bound[k] = BernsteinCoefficient(phi_abs[k], m, data.p_degrees, 0.0);
+    }
     data.positivity.push_back(std::move(row));
+    data.positivity_bound.push_back(std::move(bound));
   }
   const std::vector<Exponent> indices = Indices(data.m_degrees);
   const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(n, n);
   for (const Exponent& m : indices) {
     std::vector<Eigen::MatrixXd> row(nk);
-    for (std::size_t k = 0; k < nk; ++k) row[k] = BernsteinCoefficient(c_poly[k], m, data.m_degrees, zero);
+    std::vector<double> bound(nk);
+    for (std::size_t k = 0; k < nk; ++k) {
+      row[k] = BernsteinCoefficient(c_poly[k], m, data.m_degrees, zero);
+      bound[k] = BernsteinCoefficient(c_abs[k], m, data.m_degrees, 0.0);
+    }
     data.derivative_a.push_back(std::move(row));
+    data.derivative_a_bound.push_back(std::move(bound));
   }
   for (const Eigen::VectorXd& v : rate_vertices) {
     // s_k(u) = 2 a phi_k(u) + sum_j v_j dphi_k/drho_j(u).
-    std::vector<ScalarPoly> s(nk);
+    std::vector<ScalarPoly> s(nk), s_abs(nk);
     for (std::size_t k = 0; k < nk; ++k) {
       for (const auto& [e, c] : phi[k]) s[k][e] += 2.0 * decay * c;
+      for (const auto& [e, c] : phi_abs[k]) s_abs[k][e] += 2.0 * decay * c;
       for (std::size_t j = 0; j < d; ++j) {
         const double vj = v(static_cast<Eigen::Index>(j));
         if (vj == 0.0) continue;
         for (const auto& [e, c] : dphi[k][j]) s[k][e] += vj * c;
+        for (const auto& [e, c] : dphi_abs[k][j]) s_abs[k][e] += std::abs(vj) * c;
       }
     }
-    std::vector<std::vector<double>> per_index;
+    std::vector<std::vector<double>> per_index, per_index_bound;
     for (const Exponent& m : indices) {
-      std::vector<double> row(nk);
-      for (std::size_t k = 0; k < nk; ++k) row[k] = BernsteinCoefficient(s[k], m, data.m_degrees, 0.0);
+      std::vector<double> row(nk), bound(nk);
+      for (std::size_t k = 0; k < nk; ++k) {
+        row[k] = BernsteinCoefficient(s[k], m, data.m_degrees, 0.0);
+        bound[k] = BernsteinCoefficient(s_abs[k], m, data.m_degrees, 0.0);
+      }
       per_index.push_back(std::move(row));
+      per_index_bound.push_back(std::move(bound));
     }
     data.derivative_s.push_back(std::move(per_index));
+    data.derivative_s_bound.push_back(std::move(per_index_bound));
   }
   return data;
 }
@@ -285,37 +340,42 @@ BoxPolyaCheck CheckBoxPolyaCertificate(const BoxPolyaData& data, const std::vect
   check.passed = true;
   check.margin = std::numeric_limits<double>::infinity();
   check.p_min = std::numeric_limits<double>::infinity();
-  // Each coefficient is a sum of nk terms formed in floating point: beside
-  // the eigenvalue's allowance, its rounding is bounded by 2 (nk + 2) eps
-  // times the sum of the terms' norms (Higham's bound on recursive
-  // summation, with the products' rounding folded in).
-  auto summation = [&](double norms) { return 2.0 * static_cast<double>(nk + 2) * kEps * norms; };
-  for (const std::vector<double>& row : data.positivity) {
+  // Beside the eigenvalue's allowance, two roundings: the sum over k of
+  // products a_k' P_k + P_k a_k + s_k P_k formed here (each entry a dot
+  // product of length n, then nk terms: within (n + nk + 2) eps of the sum
+  // of the factors' norm products; Higham, Lemma 3.1 and section 3.5), and
+  // the coefficients' own rounding (data.rounding times their absolute
+  // bounds, times ||P_k||).
+  const double products = 2.0 * static_cast<double>(data.n + nk + 2) * kEps;
+  for (std::size_t m = 0; m < data.positivity.size(); ++m) {
+    const std::vector<double>& row = data.positivity[m];
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(data.n, data.n);
     double norms = 0.0;
     for (std::size_t k = 0; k < nk; ++k) {
       b += row[k] * P[k];
-      norms += std::abs(row[k]) * P[k].norm();
+      norms += (products * std::abs(row[k]) + data.rounding * data.positivity_bound[m][k]) * P[k].norm();
     }
     const SmallestEigenvalue e = SmallestSymmetricEigenvalue(b);
-    const double allowance = e.allowance + summation(norms);
+    const double allowance = e.allowance + norms;
     check.passed = check.passed && e.value > allowance;
     check.p_min = std::min(check.p_min, e.value - allowance);
     check.p_max = std::max(check.p_max, e.largest + allowance);
     ++check.coefficients;
   }
-  for (const std::vector<std::vector<double>>& rate : data.derivative_s) {
+  for (std::size_t r = 0; r < data.derivative_s.size(); ++r) {
+    const std::vector<std::vector<double>>& rate = data.derivative_s[r];
     for (std::size_t m = 0; m < rate.size(); ++m) {
       Eigen::MatrixXd b = Eigen::MatrixXd::Zero(data.n, data.n);
       double norms = 0.0;
       for (std::size_t k = 0; k < nk; ++k) {
-        const Eigen::MatrixXd term = data.derivative_a[m][k].transpose() * P[k] + P[k] * data.derivative_a[m][k] +
-                                     rate[m][k] * P[k];
-        b -= term;
-        norms += term.norm();
+        const Eigen::MatrixXd& a = data.derivative_a[m][k];
+        b -= a.transpose() * P[k] + P[k] * a + rate[m][k] * P[k];
+        norms += (products * (2.0 * a.norm() + std::abs(rate[m][k])) +
+                  data.rounding * (2.0 * data.derivative_a_bound[m][k] + data.derivative_s_bound[r][m][k])) *
+                 P[k].norm();
       }
       const SmallestEigenvalue e = SmallestSymmetricEigenvalue(b);
-      const double allowance = e.allowance + summation(norms);
+      const double allowance = e.allowance + norms;
       check.passed = check.passed && e.value > allowance;
       check.margin = std::min(check.margin, e.value - allowance);
       ++check.coefficients;
@@ -376,6 +436,11 @@ CertifyReport CertifyBoxPolynomial(const std::vector<PolynomialTerm>& terms, con
   report.basis = MakeLyapunovBasis(options.lyapunov, parameters);
   report.rate_vertices = RateVertices(report.basis, parameters);
   report.samples = BoxCorners(parameters);
+  // The pull inside P's bounds below relies on it (MakeLyapunovBasis's order).
+  if (report.basis.exponents.empty() ||
+      std::any_of(report.basis.exponents[0].begin(), report.basis.exponents[0].end(), [](int e) { return e != 0; })) {
+    throw std::logic_error("CertifyBoxPolynomial: the basis's first term is not the constant");
+  }
   report.rounds = 1;
   const BoxPolyaData data =
       BuildBoxPolyaData(terms, parameters, report.basis, options.polya_order, options.decay_rate, report.rate_vertices);

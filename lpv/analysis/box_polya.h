@@ -53,6 +53,18 @@ struct BoxPolyaData {
   /// derivative_s[r][m][k].
   std::vector<std::vector<Eigen::MatrixXd>> derivative_a;
   std::vector<std::vector<std::vector<double>>> derivative_s;
+  /// Rounding of the coefficients themselves: each is a sum of products
+  /// formed in floating point, so its error is at most `rounding` times the
+  /// same sum formed from absolute values, which these hold (the matrix
+  /// ones by the Frobenius norms of A's terms): positivity_bound[m][k],
+  /// derivative_a_bound[m][k], derivative_s_bound[r][m][k]. `rounding` is
+  /// gamma_K = K eps / (1 - K eps) with K above twice the longest chain of
+  /// operations (Higham, "Accuracy and Stability of Numerical Algorithms",
+  /// 2nd ed., Lemma 3.1).
+  std::vector<std::vector<double>> positivity_bound;
+  std::vector<std::vector<double>> derivative_a_bound;
+  std::vector<std::vector<std::vector<double>>> derivative_s_bound;
+  double rounding = 0.0;
 };
 
 /// Most Bernstein coefficients (indices times rate vertices) the conditions

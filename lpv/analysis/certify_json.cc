@@ -111,6 +111,7 @@ Json CertifyReportJson(const CertifyReport& report, double decay) {
   Json unstable = Json::array();
   for (const FrozenPointReport& p : report.frozen.unstable) unstable.push_back(p.label);
   frozen["unstable"] = unstable;
+  frozen["unstable_points"] = report.frozen.unstable_points;
   j["frozen_check"] = frozen;
   if (report.verdict == Verdict::kFeasible) {
     j["certificate"] = CertificateJson(report.basis, report.P);

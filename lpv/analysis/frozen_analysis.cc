@@ -31,6 +31,7 @@ class FrozenAccumulator {
     if (report.min_damping < result_->worst_damping.min_damping) result_->worst_damping = report;
     if (!(report.spectral_abscissa < 0.0)) {
       result_->stable = false;
+      ++result_->unstable_points;
       if (result_->unstable.size() < kMaxUnstableReported) result_->unstable.push_back(report);
     }
   }

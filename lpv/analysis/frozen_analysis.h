@@ -67,6 +67,9 @@ struct FrozenAnalysis {
   FrozenPointReport worst_damping;
   /// Dense points where the frozen system is not stable (at most 16).
   std::vector<FrozenPointReport> unstable;
+  /// How many dense points are not stable (all of them, not only those
+  /// listed in `unstable`).
+  long unstable_points = 0;
 };
 
 /// The dense set of AnalyseFrozen: the product of the node axes with each

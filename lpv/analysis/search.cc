@@ -143,8 +143,10 @@ SearchResult BracketSearch(const std::function<CertifyReport(double)>& certify, 
     e.verdict = report.verdict;
     e.margin = report.margin;
     e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    e.solves = report.solves;
     result.history.push_back(e);
     ++result.evaluations;
+    result.solves += report.solves;
     const bool ok = report.verdict == Verdict::kFeasible;
     if (ok) {
       if (!result.has_certified || v > result.certified) {
@@ -186,12 +188,30 @@ SearchResult BracketSearch(const std::function<CertifyReport(double)>& certify, 
   std::ostringstream s;
   s << "bracket [" << (result.has_certified ? Format(result.certified) : "none") << ", "
     << (result.has_not_certified ? Format(result.not_certified) : "not reached") << "] after "
-    << result.evaluations << " evaluation" << (result.evaluations == 1 ? "" : "s");
+    << result.evaluations << " evaluation" << (result.evaluations == 1 ? "" : "s") << " (" << result.solves
+    << " LMI solve" << (result.solves == 1 ? "" : "s") << ")";
   result.summary = s.str();
   return result;
 }
 
 namespace {
+
+// A constant P has no rate term: the one evaluation decides every rate.
+void MarkRateIndependent(double upper_limit, SearchResult* result) {
+  result->rate_independent = true;
+  const std::string solves = " after 1 evaluation (" + std::to_string(result->solves) + " LMI solve" +
+                             (result->solves == 1 ? ")" : "s)");
+  if (result->has_certified) {
+    result->certified = upper_limit;
+    result->summary = "certified at every rate up to the search limit " + Format(upper_limit) + solves;
+  } else {
+    // Not even rate 0 (the verdict is the same at every rate).
+    result->has_not_certified = true;
+    result->not_certified = 0.0;
+    result->summary = "not certified at any rate" + solves;
+  }
+  result->summary += " (constant P: the verdict does not depend on the rate)";
+}
 
 // Certification of A over a (rate- or range-changed) parameter set.
 using CertifyAt = std::function<CertifyReport(const ParameterSet&, const CertifyOptions&)>;
@@ -220,18 +240,7 @@ SearchResult SearchWith(const CertifyAt& certify_at, const MatrixFunction& A, co
               return certify_at(WithSymmetricRate(parameters, only, nu), options.certify);
             },
             start, 0.0, options.upper_limit, once);
-        result.rate_independent = true;
-        if (result.has_certified) {
-          result.certified = options.upper_limit;
-          result.summary = "certified at every rate up to the search limit " + Format(options.upper_limit) +
-                           " after 1 evaluation";
-        } else {
-          // Not even rate 0 (the verdict is the same at every rate).
-          result.has_not_certified = true;
-          result.not_certified = 0.0;
-          result.summary = "not certified at any rate after 1 evaluation";
-        }
-        result.summary += " (constant P: the verdict does not depend on the rate)";
+        MarkRateIndependent(options.upper_limit, &result);
         break;
       }
       result = BracketSearch(WarmStarted(
@@ -309,6 +318,16 @@ SearchResult SearchModel(const LpvModel& model, LmiSolver& solver, const SearchT
       // The bound nu on every |alpha_i'| (the file's simplex_rate).
       const RateBound given = model.simplex_rate();
       const double start = given.bounded() && given.upper() > 0.0 ? given.upper() : 1.0;
+      if (options.certify.lyapunov.kind == LyapunovClass::Kind::kConstant) {
+        SearchOptions once = options;
+        once.max_evaluations = 1;
+        SearchResult result = BracketSearch(
+            [&](double nu) { return CertifyModel(WithSimplexRate(model, nu), solver, options.certify); },
+            std::min(start, options.upper_limit), 0.0, options.upper_limit, once);
+        MarkRateIndependent(options.upper_limit, &result);
+        result.target = target;
+        return result;
+      }
       SearchResult result = BracketSearch(WarmStarted(
                                               [&](double nu, const LmiSolution* warm) {
                                                 CertifyOptions o = options.certify;

@@ -69,6 +69,7 @@ struct SearchEvaluation {
   Verdict verdict = Verdict::kUnknown;
   double margin = 0.0;
   double seconds = 0.0;
+  int solves = 0;  ///< LMI solver calls of this certification
 };
 
 /// The outcome of a search.
@@ -82,7 +83,8 @@ struct SearchResult {
   /// has_not_certified false when every value tried up to the limit was.
   bool has_not_certified = false;
   double not_certified = 0.0;
-  int evaluations = 0;
+  int evaluations = 0;  ///< certifications (values tried)
+  int solves = 0;       ///< LMI solver calls over all evaluations
   /// A rate search with a constant P: the verdict is the same at every rate
   /// (one evaluation); when certified, `certified` is upper_limit and every
   /// rate is certified; when not, the bracket is [none, 0].

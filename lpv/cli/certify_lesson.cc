@@ -193,7 +193,7 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
       std::cout << (r.search.has_certified ? Num(r.search.certified, 5) : std::string("none")) << " (bracket ["
                 << (r.search.has_certified ? Num(r.search.certified, 5) : std::string("none")) << ", "
                 << (r.search.has_not_certified ? Num(r.search.not_certified, 5) : std::string("not reached"))
-                << "], " << r.search.evaluations << " solves)";
+                << "], " << r.search.evaluations << " certifications, " << r.search.solves << " LMI solves)";
     } else {
       std::cout << "not searched";
     }

@@ -94,7 +94,7 @@ void PrintCertifyReport(std::ostream& out, const std::string& name, const Certif
   if (report.frozen.stable) {
     out << "  frozen: stable at all " << report.frozen.points << " points of the dense set\n";
   } else {
-    out << "  frozen: UNSTABLE at " << report.frozen.unstable.size() << " of the " << report.frozen.points
+    out << "  frozen: UNSTABLE at " << report.frozen.unstable_points << " of the " << report.frozen.points
         << " points of the dense set\n";
   }
   PrintPoint(out, "worst abscissa", report.frozen.worst_abscissa);

@@ -61,13 +61,14 @@ int RunSearch(const Args& args) {
     j["bracket"] = Json::array({result.has_certified ? Json(result.certified) : Json(nullptr),
                                 result.has_not_certified ? Json(result.not_certified) : Json(nullptr)});
     j["evaluations"] = result.evaluations;
+    j["solves"] = result.solves;
     j["rate_independent"] = result.rate_independent;
     j["over"] = target.ToString();
     j["lyapunov"] = setup.options.lyapunov.ToString();
     Json history = Json::array();
     for (const SearchEvaluation& e : result.history) {
       history.push_back({{"value", e.value}, {"verdict", VerdictName(e.verdict)}, {"margin", e.margin},
-                         {"seconds", e.seconds}});
+                         {"seconds", e.seconds}, {"solves", e.solves}});
     }
     j["history"] = history;
     j["summary"] = result.summary;

@@ -99,6 +99,70 @@ TEST(BoxPolyaTest, BernsteinCoefficientsOfKnownPolynomials) {
   }
 }
 
+TEST(BoxPolyaTest, RateWeightsCarryTheBasisScaleAndExponents) {
+  // rho in [0, 4]: theta = (rho - 2) / 2 = 2u - 1 (scale 2), poly:2 basis
+  // 1, theta, theta^2, A = -rho = -4u. dphi/drho = 0, 1/2, theta (= 2 theta
+  // / 2): the scale and the exponent both show. The derivative condition
+  // has degree 1 + 2 = 3, where theta's coefficients are -1 + 2m/3.
+  const ParameterSet set({Parameter("rho", "", 0.0, 4.0, std::nullopt, RateBound::Symmetric(1.0))});
+  const LyapunovBasis basis = MakeLyapunovBasis(LyapunovClass::Parse("poly:2"), set);
+  ASSERT_EQ(basis.exponents, std::vector<std::vector<int>>({{0}, {1}, {2}}));
+  const std::vector<Eigen::VectorXd> rates = RateVertices(basis, set);
+  const BoxPolyaData d = BuildBoxPolyaData({{{1}, Scalar(-1.0)}}, set, basis, 0, 0.0, rates);
+  ASSERT_EQ(d.m_degrees, std::vector<int>({3}));
+  for (std::size_t r = 0; r < rates.size(); ++r) {
+    const double v = rates[r](0);
+    for (int m = 0; m <= 3; ++m) {
+      const double theta = -1.0 + 2.0 * m / 3.0;
+      EXPECT_NEAR(d.derivative_s[r][m][0], 0.0, 1e-14);
+      EXPECT_NEAR(d.derivative_s[r][m][1], 0.5 * v, 1e-14) << "rate " << v;
+      EXPECT_NEAR(d.derivative_s[r][m][2], theta * v, 1e-14) << "rate " << v << ", m " << m;
+    }
+  }
+  // theta^2 = 1 - 4u + 4u^2 at degree 2: (1, -1, 1).
+  ASSERT_EQ(d.positivity.size(), 3u);
+  EXPECT_NEAR(d.positivity[1][2], -1.0, 1e-14);
+  // The coefficients' bounds hold their absolute values.
+  for (std::size_t m = 0; m < d.derivative_a.size(); ++m) {
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_GE(d.derivative_a_bound[m][k], d.derivative_a[m][k].norm());
+  }
+  EXPECT_GT(d.rounding, 0.0);
+  EXPECT_LT(d.rounding, 1e-13);
+}
+
+TEST(BoxPolyaTest, CornerCoefficientsAreTheValuesAtTheCorners) {
+  // A Bernstein expansion interpolates at the box's corners: the coefficient
+  // at m in {0, D}^d is the function's value there. Checked against A, the
+  // basis values and its rate derivatives evaluated directly (not through
+  // the expansion), for affine_two_parameter.json (degree 2 in th3, a cross
+  // term) with poly:2.
+  const LpvProblem problem = Problem("affine_two_parameter.json");
+  const ParameterSet& set = problem.model.parameters();
+  const LyapunovBasis basis = MakeLyapunovBasis(LyapunovClass::Parse("poly:2"), set);
+  const std::vector<Eigen::VectorXd> rates = RateVertices(basis, set);
+  const double decay = 0.3;
+  const BoxPolyaData d = BuildBoxPolyaData(problem.model.a().terms(), set, basis, 1, decay, rates);
+  ASSERT_EQ(d.m_degrees.size(), 2u);
+  const MatrixFunctionPtr A = MakeFunction(problem.model.a(), 2);
+  const int D0 = d.m_degrees[0], D1 = d.m_degrees[1];
+  for (const int c0 : {0, 1}) {
+    for (const int c1 : {0, 1}) {
+      const std::size_t m = static_cast<std::size_t>(c0 * D0 * (D1 + 1) + c1 * D1);  // first axis slowest
+      Eigen::VectorXd rho(2);
+      rho << (c0 ? set[0].max() : set[0].min()), (c1 ? set[1].max() : set[1].min());
+      const Eigen::VectorXd phi = basis.Values(rho);
+      for (std::size_t k = 0; k < basis.size(); ++k) {
+        const auto kk = static_cast<Eigen::Index>(k);
+        EXPECT_NEAR((d.derivative_a[m][k] - phi(kk) * A->Evaluate(rho)).norm(), 0.0, 1e-12) << m << " " << k;
+        for (std::size_t r = 0; r < rates.size(); ++r) {
+          const double expected = 2.0 * decay * phi(kk) + basis.RateDerivatives(rho, rates[r])(kk);
+          EXPECT_NEAR(d.derivative_s[r][m][k], expected, 1e-12) << m << " " << k << " " << r;
+        }
+      }
+    }
+  }
+}
+
 TEST(BoxPolyaTest, PolyaOrderDecidesOnAScalarClosedForm) {
   const LpvProblem problem = ParseProblem(R"({
     "format": "lpv-problem/1", "name": "scalar quadratic",

@@ -113,12 +113,17 @@ TEST(CertifyCommandTest, BoxPolyaConditionsCertifyWithoutSamplingAndReverify) {
   const nlohmann::json vj = nlohmann::json::parse(v.out);
   EXPECT_TRUE(vj["verified"].get<bool>()) << vj.dump();
   EXPECT_DOUBLE_EQ(vj["margin"].get<double>(), j["margin"].get<double>());
-  // A changed certificate matrix fails the re-check.
+  // A certificate matrix made indefinite fails the coefficient check itself
+  // (not only the comparison with the recorded margin).
   nlohmann::json doc = nlohmann::json::parse(testing_support::ReadTextFile(dir + "/evidence.json"));
-  doc["result"]["certificate"]["P"][1][0][0] = doc["result"]["certificate"]["P"][1][0][0].get<double>() + 0.5;
+  doc["result"]["certificate"]["P"][0][0][0] = -10.0;
   std::ofstream(dir + "/evidence.json") << doc.dump();
   const nlohmann::json tampered = nlohmann::json::parse(RunLpv("verify " + dir + " --json").out);
   EXPECT_FALSE(tampered["verified"].get<bool>()) << tampered.dump();
+  const std::string why = tampered["summary"].get<std::string>();
+  EXPECT_NE(why.find("NOT verified by"), std::string::npos) << why;
+  EXPECT_NE(why.find("Bernstein coefficients"), std::string::npos) << why;
+  EXPECT_EQ(why.find("differs from the recomputed"), std::string::npos) << why;
   // The human report counts coefficient conditions, not sample points.
   const CliResult h = RunLpv("certify " + ProblemPath("spring.json") + " --lyapunov affine --whole-set polya");
   ASSERT_EQ(h.status, 0) << h.err;
@@ -127,19 +132,22 @@ TEST(CertifyCommandTest, BoxPolyaConditionsCertifyWithoutSamplingAndReverify) {
 }
 
 TEST(CertifyCommandTest, FrozenInstabilityIsCountedInTheHumanReport) {
-  // x' = (rho - 0.5) x on [0, 1]: unstable on (0.5, 1] only.
+  // x' = (rho - 0.5) x on [0, 1] with 8 grid cells (65 dense points):
+  // unstable on [0.5, 1], 33 points, more than the 16 the report lists.
   const std::string file = testing_support::ScratchPath("frozen_unstable_part.json");
   std::ofstream(file) << R"({"format": "lpv-problem/1", "name": "half unstable",
-    "parameters": [{"name": "rho", "unit": "1", "min": 0, "max": 1, "rate": 1, "grid": [0, 0.5, 1]}],
+    "parameters": [{"name": "rho", "unit": "1", "min": 0, "max": 1, "rate": 1,
+                    "grid": [0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1]}],
     "A": {"affine": {"1": [[-0.5]], "rho": [[1]]}}})";
   const CliResult r = RunLpv("certify " + file);
   ASSERT_EQ(r.status, 0) << r.err;
   const CliResult j = RunLpv("certify " + file + " --json");
   const nlohmann::json doc = nlohmann::json::parse(j.out);
   const std::size_t points = doc["frozen_check"]["points"].get<std::size_t>();
-  const std::size_t unstable = doc["frozen_check"]["unstable"].size();
-  ASSERT_GT(unstable, 0u);
-  ASSERT_LT(unstable, points);
+  const std::size_t unstable = doc["frozen_check"]["unstable_points"].get<std::size_t>();
+  EXPECT_EQ(points, 65u);
+  EXPECT_EQ(unstable, 33u);
+  EXPECT_EQ(doc["frozen_check"]["unstable"].size(), 16u);  // the listed ones
   EXPECT_THAT(r.out, HasSubstr("frozen: UNSTABLE at " + std::to_string(unstable) + " of the " +
                                std::to_string(points) + " points"));
 }

@@ -24,12 +24,33 @@ TEST(SearchCommandTest, JsonHasTheContractKeys) {
   EXPECT_LT(j["bracket"][0].get<double>(), j["bracket"][1].get<double>());
   EXPECT_EQ(j["evaluations"].get<int>(), static_cast<int>(j["history"].size()));
   EXPECT_EQ(j["over"], "decay");
+  // The LMI solves: each evaluation's, summed (every evaluation solves at
+  // least the margin form once).
+  int solves = 0;
+  for (const auto& e : j["history"]) {
+    EXPECT_GE(e["solves"].get<int>(), 1);
+    solves += e["solves"].get<int>();
+  }
+  EXPECT_EQ(j["solves"].get<int>(), solves);
+  EXPECT_NE(j["summary"].get<std::string>().find(std::to_string(solves) + " LMI solve"), std::string::npos)
+      << j["summary"];
   // The certified end is the largest value in the history that was feasible.
   double largest = -1.0;
   for (const auto& e : j["history"]) {
     if (e["verdict"] == "feasible") largest = std::max(largest, e["value"].get<double>());
   }
   EXPECT_EQ(largest, j["max"].get<double>());
+}
+
+TEST(SearchCommandTest, ConstantPRateSearchSaysEveryRateIsCertified) {
+  const CliResult r = RunLpv("search " + ProblemPath("spring.json") + " --over rate --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["rate_independent"].get<bool>());
+  EXPECT_EQ(j["evaluations"].get<int>(), 1);
+  EXPECT_EQ(j["summary"].get<std::string>().rfind("certified at every rate up to the search limit", 0), 0u)
+      << j["summary"];
+  EXPECT_EQ(j["max"], j["bracket"][0]);
 }
 
 TEST(SearchCommandTest, RateOfOneParameter) {

@@ -168,6 +168,25 @@ TEST(SearchTest, BoxPolyaConditionsDriveRateSearchesOfPolynomialModels) {
                InputError);
 }
 
+TEST(SearchTest, ConstantPWeightRateSearchOfAPolytopeTakesOneEvaluation) {
+  // A constant P on a polytope has no rate term: one certification decides
+  // every weight rate. feasp_polytope.json is quadratically stable (its
+  // catalog test), polytope_two_vertex.json has no common P.
+  auto solver = MakeIpoptSolver();
+  const std::string dir = std::string(LPV_SOURCE_DIR) + "/problems/";
+  const SearchResult yes = SearchModel(LoadProblemFile(dir + "catalog/feasp_polytope.json").model, *solver,
+                                       SearchTarget::Parse("rate"), {});
+  EXPECT_EQ(yes.evaluations, 1) << yes.summary;
+  EXPECT_TRUE(yes.rate_independent);
+  ASSERT_TRUE(yes.has_certified) << yes.summary;
+  EXPECT_EQ(yes.certified, SearchOptions{}.upper_limit);
+  const SearchResult no = SearchModel(LoadProblemFile(dir + "polytope_two_vertex.json").model, *solver,
+                                      SearchTarget::Parse("rate"), {});
+  EXPECT_EQ(no.evaluations, 1) << no.summary;
+  EXPECT_FALSE(no.has_certified);
+  EXPECT_TRUE(no.has_not_certified && no.not_certified == 0.0) << no.summary;
+}
+
 TEST(SearchTest, RejectsBadTargets) {
   EXPECT_THROW(SearchTarget::Parse("speed"), InputError);
   EXPECT_THROW(SearchTarget::Parse("rate:"), InputError);
