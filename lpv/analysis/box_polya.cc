@@ -10,6 +10,7 @@
 #include "lpv/analysis/frozen_analysis.h"
 #include "lpv/analysis/lyapunov_lmi.h"
 #include "lpv/analysis/sample_points.h"
+#include "lpv/analysis/simplex_polynomial.h"
 #include "lpv/analysis/symmetric_eigen.h"
 #include "lpv/core/error.h"
 
@@ -64,6 +65,19 @@ ScalarPoly Monomial(const Exponent& e, const std::vector<double>& a, const std::
   for (std::size_t j = 0; j < e.size(); ++j) {
     if (e[j] > 0) p = Times(p, AffinePower(e.size(), j, a[j], b[j], e[j]));
   }
+  return p;
+}
+
+// d/drho_j of prod_i (a_i + b_i u_i)^{e_i} with theta_j = (rho_j - offset_j)
+// / scale_j = a_j + b_j u_j: e_j / scale_j times the monomial with e_j
+// lowered (empty when e_j = 0).
+ScalarPoly MonomialDerivative(const Exponent& e, std::size_t j, const std::vector<double>& a,
+                              const std::vector<double>& b, double scale) {
+  if (e[j] == 0) return {};
+  Exponent lowered = e;
+  --lowered[j];
+  ScalarPoly p = Monomial(lowered, a, b);
+  for (auto& [x, c] : p) c *= e[j] / scale;
   return p;
 }
 
@@ -187,14 +201,7 @@ BoxPolyaData BuildBoxPolyaData(const std::vector<PolynomialTerm>& terms, const P
     if (t.exponents.size() != d || t.coefficient.rows() != n || t.coefficient.cols() != n) {
       ThrowInputError(kSource, "A", "terms of different sizes or parameter counts");
     }
-    for (const auto& [e, c] : Monomial(t.exponents, lo, width)) {
-      auto it = a_poly.find(e);
-      if (it == a_poly.end()) {
-        a_poly.emplace(e, c * t.coefficient);
-      } else {
-        it->second += c * t.coefficient;
-      }
-    }
+    for (const auto& [e, c] : Monomial(t.exponents, lo, width)) AddTerm(&a_poly, e, Eigen::MatrixXd(c * t.coefficient));
   }
   // phi_k(u), C_k(u) = phi_k(u) A(u), and dphi_k/drho_j(u).
   const std::size_t nk = basis.size();
@@ -208,21 +215,11 @@ BoxPolyaData BuildBoxPolyaData(const std::vector<PolynomialTerm>& terms, const P
       for (const auto& [g, m] : a_poly) {
         Exponent h = e;
         for (std::size_t j = 0; j < d; ++j) h[j] += g[j];
-        auto it = c_poly[k].find(h);
-        if (it == c_poly[k].end()) {
-          c_poly[k].emplace(h, s * m);
-        } else {
-          it->second += s * m;
-        }
+        AddTerm(&c_poly[k], h, Eigen::MatrixXd(s * m));
       }
     }
     for (std::size_t j = 0; j < d; ++j) {
-      if (f[j] == 0) continue;
-      Exponent lowered = f;
-      --lowered[j];
-      ScalarPoly p = Monomial(lowered, theta_a, theta_b);
-      for (auto& [e, s] : p) s *= f[j] / basis.scale(static_cast<Eigen::Index>(j));
-      dphi[k][j] = std::move(p);
+      dphi[k][j] = MonomialDerivative(f, j, theta_a, theta_b, basis.scale(static_cast<Eigen::Index>(j)));
     }
   }
 
@@ -246,12 +243,7 @@ BoxPolyaData BuildBoxPolyaData(const std::vector<PolynomialTerm>& terms, const P
     phi_abs[k] = Monomial(f, abs_theta_a, abs_theta_b);
     c_abs[k] = Times(phi_abs[k], a_abs);
     for (std::size_t j = 0; j < d; ++j) {
-      if (f[j] == 0) continue;
-      Exponent lowered = f;
-      --lowered[j];
-      ScalarPoly p = Monomial(lowered, abs_theta_a, abs_theta_b);
-      for (auto& [e, s] : p) s *= f[j] / basis.scale(static_cast<Eigen::Index>(j));
-      dphi_abs[k][j] = std::move(p);
+      dphi_abs[k][j] = MonomialDerivative(f, j, abs_theta_a, abs_theta_b, basis.scale(static_cast<Eigen::Index>(j)));
     }
   }
 
