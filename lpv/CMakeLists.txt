@@ -60,6 +60,16 @@ if(NOT CSDP_INCLUDE_DIR OR NOT CSDP_LIBRARY)
 endif()
 target_include_directories(lpv SYSTEM PRIVATE ${CSDP_INCLUDE_DIR})
 target_link_libraries(lpv PRIVATE ${CSDP_LIBRARY} ${LAPACK_LIBRARIES} ${CMAKE_DL_LIBS} m)
+# CSDP's headers carry no version: take the Debian package's, for the
+# evidence packages (only evidence.cc needs it, so only it is recompiled when
+# it changes).
+execute_process(COMMAND dpkg-query -W -f=\${Version} libsdp-dev
+                OUTPUT_VARIABLE CSDP_VERSION RESULT_VARIABLE csdp_version_status ERROR_QUIET)
+if(NOT csdp_version_status EQUAL 0 OR CSDP_VERSION STREQUAL "")
+  set(CSDP_VERSION "unknown")
+endif()
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/lpv/analysis/evidence.cc APPEND PROPERTY
+             COMPILE_DEFINITIONS LPV_CSDP_VERSION="${CSDP_VERSION}")
 
 
 # The command-line program.

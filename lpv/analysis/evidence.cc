@@ -25,6 +25,9 @@
 #ifndef LPV_IPOPT_VERSION
 #define LPV_IPOPT_VERSION "unknown"
 #endif
+#ifndef LPV_CSDP_VERSION
+#define LPV_CSDP_VERSION "unknown"
+#endif
 
 namespace lpv {
 
@@ -119,10 +122,10 @@ void WriteEvidence(const std::string& dir, const EvidenceRequest& request, const
   doc["format"] = kFormat;
   doc["created_utc"] = UtcNow();
   doc["command"] = request.command;
-  doc["versions"] = {{"lpv", LPV_VERSION_STRING}, {"ipopt", LPV_IPOPT_VERSION}, {"eigen",
-                     std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
-                         std::to_string(EIGEN_MINOR_VERSION)},
-                     {"instruction_set", InstructionSet()}};
+  const std::string eigen = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                            std::to_string(EIGEN_MINOR_VERSION);
+  doc["versions"] = {{"lpv", LPV_VERSION_STRING}, {"ipopt", LPV_IPOPT_VERSION}, {"csdp", LPV_CSDP_VERSION},
+                     {"eigen", eigen}, {"instruction_set", InstructionSet()}};
   Json files = Json::array();
   for (const EvidenceFile& f : request.files) {
     WriteBytes(root / f.name, f.bytes);

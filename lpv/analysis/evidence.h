@@ -4,8 +4,9 @@
 // each with its SHA-256, so that the certificate can be re-verified later
 // without re-solving any LMI (`lpv verify DIR`).
 //
-// evidence.json ("format": "lpv-evidence/1") holds: the command, the lpv and
-// solver versions, the creation time (UTC), the files with their checksums,
+// evidence.json ("format": "lpv-evidence/1") holds: the command, the versions
+// of lpv, Eigen and both LMI backends linked into it ("ipopt", "csdp"; the
+// settings' "solver" names the one that ran), the creation time (UTC), the files with their checksums,
 // the subject ("file": a copied lpv-problem/1 file "model.json"; "lesson":
 // the lesson's table "table.json" with the rate bound), the parameter set
 // certified over (ranges, rates, grids), the settings (Lyapunov class, decay

@@ -60,6 +60,22 @@ TEST(EvidenceTest, FilePackageReverifiesAndRecordsChecksums) {
     EXPECT_TRUE(doc["versions"].contains("ipopt"));
     EXPECT_EQ(doc["versions"].value("instruction_set", ""), std::string(InstructionSet()));
     EXPECT_EQ(doc["settings"]["lyapunov"], lyapunov);
+    EXPECT_EQ(doc["settings"]["solver"].get<std::string>().rfind("ipopt", 0), 0u) << doc["settings"].dump();
+  }
+}
+
+TEST(EvidenceTest, PackageNamesTheBackendThatRanAndBothVersions) {
+  const std::string dir = FreshDir("ev_csdp");
+  ASSERT_EQ(RunLpv("certify " + ProblemPath("spring.json") + " --solver csdp --evidence " + dir).status, 0);
+  EXPECT_TRUE(VerifyJson(dir)["verified"].get<bool>());
+  const nlohmann::json doc = nlohmann::json::parse(ReadTextFile(dir + "/evidence.json"));
+  EXPECT_EQ(doc["settings"]["solver"], "csdp");
+  // Both backends' versions are known on the supported (Debian) build: Ipopt's
+  // from pkg-config, CSDP's from dpkg (lpv/CMakeLists.txt).
+  for (const char* backend : {"ipopt", "csdp"}) {
+    ASSERT_TRUE(doc["versions"].contains(backend)) << doc["versions"].dump();
+    EXPECT_NE(doc["versions"][backend].get<std::string>(), "") << backend;
+    EXPECT_NE(doc["versions"][backend].get<std::string>(), "unknown") << backend;
   }
 }
 
