@@ -6,12 +6,13 @@
 //
 // evidence.json ("format": "lpv-evidence/1") holds: the command, the versions
 // of lpv, Eigen and both LMI backends linked into it ("ipopt", "csdp"; the
-// settings' "solver" names the one that ran), the creation time (UTC), the files with their checksums,
-// the subject ("file": a copied lpv-problem/1 file "model.json"; "lesson":
-// the lesson's table "table.json" with the rate bound), the parameter set
-// certified over (ranges, rates, grids), the settings (Lyapunov class, decay
-// rate, condition bound, solver and its tolerance), the verdict, margin and
-// guarantee, the certificate (basis, P_k) and the refinement's axes.
+// settings' "solver" names the one that ran), the creation time (UTC), the
+// files with their checksums, the subject ("file": a copied lpv-problem/1 file
+// "model.json"; "lesson": the lesson's table "table.json" with the rate bound),
+// the parameter set certified over (ranges, rates, grids), the settings
+// (Lyapunov class, decay rate, condition bound, solver and its tolerance), the
+// verdict, margin and guarantee, the certificate (basis, P_k) and the
+// refinement's axes.
 #ifndef LPV_ANALYSIS_EVIDENCE_H_
 #define LPV_ANALYSIS_EVIDENCE_H_
 
