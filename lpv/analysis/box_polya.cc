@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "lpv/analysis/certify_scaling.h"
 #include "lpv/analysis/frozen_analysis.h"
 #include "lpv/analysis/lyapunov_lmi.h"
 #include "lpv/analysis/sample_points.h"
@@ -404,17 +405,12 @@ CertifyReport CertifyBoxPolya(const LpvModel& model, LmiSolver& solver, const Ce
                               options, source);
 }
 
-CertifyReport CertifyBoxPolynomial(const std::vector<PolynomialTerm>& terms, const ParameterSet& parameters,
-                                   LmiSolver& solver, const CertifyOptions& options, const std::string& source) {
-  options.Check();
-  if (options.lyapunov.kind == LyapunovClass::Kind::kBasis) {
-    ThrowInputError(source, "lyapunov",
-                    "the box Polya conditions take the constant, affine and poly:G classes; basis functions use "
-                    "the cell refinement",
-                    options.lyapunov.ToString());
-  }
-  if (parameters.empty()) ThrowInputError(source, "parameters", "the box Polya conditions need a parameter box");
-  if (terms.empty()) ThrowInputError(source, "A", "no polynomial terms");
+namespace {
+
+// CertifyBoxPolynomial on the scaled terms, the parameters with scaled
+// rates and options with the scaled decay rate.
+CertifyReport CertifyBoxPolynomialScaled(const std::vector<PolynomialTerm>& terms, const ParameterSet& parameters,
+                                         LmiSolver& solver, const CertifyOptions& options) {
   const std::size_t d = parameters.size();
   const MatrixFunctionPtr A =
       MakePolynomialFunction(terms, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(d)),
@@ -490,20 +486,18 @@ CertifyReport CertifyBoxPolynomial(const std::vector<PolynomialTerm>& terms, con
     if (margin) AddMarginObjective(problem, t, 2.0 * a_bound + 2.0 * options.decay_rate + 1.0 + 2.0 * rate_bound);
     LmiSolution solution;
     if (!SolveCoefficientForm(problem, margin, t, solver, options.solve, &report, &solution)) continue;
-    if (margin) {
-      // The constant term's Bernstein coefficients are all 1: pulling P_0
-      // inside moves every B_m[P] inside its bounds (CSDP returns the active
-      // P coefficient <= I violated by ~1e-8).
-      PullInsideUnitBounds(problem, {vars.front()}, {vars.begin() + 1, vars.end()}, options.condition_bound,
-                           &solution.x);
-      solution.x(problem.variable(t).offset) = 0.5 * report.lmi_margin;
+    if (!margin) {
+      report.lmi_verdict = Verify(problem, solution, options.verdict);
+      if (report.lmi_verdict.verdict != Verdict::kFeasible) continue;
     }
-    report.lmi_verdict = Verify(problem, solution, options.verdict);
-    if (report.lmi_verdict.verdict != Verdict::kFeasible) continue;
     std::vector<Eigen::MatrixXd> values;
     for (VariableId v : vars) values.push_back(problem.VariableValue(v, solution.x));
-    // The independent check: coefficients recomputed from the P_k.
+    // The verification, independent of the solver: the coefficients
+    // recomputed from the P_k, each positive definite above its rounding
+    // allowance (the margin form's normalisation, met by a solver only to its
+    // tolerance, is not part of it).
     const BoxPolyaCheck check = CheckBoxPolyaCertificate(data, values);
+    if (margin) report.lmi_verdict = CoefficientCheckVerdict(check.passed, check.coefficients, "Bernstein", solution);
     if (!check.passed) continue;
     report.verdict = Verdict::kFeasible;
     report.guarantee = CertificateGuarantee::kWholeSetBoxPolya;
@@ -539,25 +533,45 @@ CertifyReport CertifyBoxPolynomial(const std::vector<PolynomialTerm>& terms, con
     }
   }
   report.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (report.verdict == Verdict::kFeasible) {
-    report.certified_decay_rate = options.decay_rate + report.margin / (2.0 * report.p_max);
+  report.method = options.lyapunov.ToString() + " P, Bernstein degrees " + DegreesText(data.m_degrees) +
+                  " with Polya order " + std::to_string(options.polya_order);
+  if (report.verdict == Verdict::kInfeasible) {
+    report.note = "no Lyapunov function of the class exists (verified certificate at " +
+                  std::to_string(report.samples.size()) + " sample points)";
+  } else if (report.verdict == Verdict::kUnknown) {
+    report.note = "the relaxation gives no certificate (it is sufficient only; a higher degree or Polya order may)";
   }
-  std::ostringstream s;
-  s << VerdictName(report.verdict) << " (" << options.lyapunov.ToString() << " P, Bernstein degrees "
-    << DegreesText(data.m_degrees) << " with Polya order " << options.polya_order << ", "
-    << CertificateGuaranteeName(report.guarantee) << ")";
-  if (report.verdict == Verdict::kFeasible) {
-    s << ": margin " << FormatNumber(report.margin) << ", certified decay rate "
-      << FormatNumber(report.certified_decay_rate) << " 1/s";
-  } else if (report.verdict == Verdict::kInfeasible) {
-    s << ": no Lyapunov function of the class exists (verified certificate at " << report.samples.size()
-      << " sample points): " << report.lmi_verdict.summary;
-  } else {
-    s << ": the relaxation gives no certificate (it is sufficient only; a higher degree or Polya order may)";
+  return report;
+}
+
+}  // namespace
+
+CertifyReport CertifyBoxPolynomial(const std::vector<PolynomialTerm>& terms, const ParameterSet& parameters,
+                                   LmiSolver& solver, const CertifyOptions& options, const std::string& source) {
+  options.Check();
+  if (options.lyapunov.kind == LyapunovClass::Kind::kBasis) {
+    ThrowInputError(source, "lyapunov",
+                    "the box Polya conditions take the constant, affine and poly:G classes; basis functions use "
+                    "the cell refinement",
+                    options.lyapunov.ToString());
   }
-  s << "; frozen " << (report.frozen.stable ? "stable" : "unstable") << " at " << report.frozen.points
-    << " points; " << report.solves << " solve" << (report.solves == 1 ? "" : "s");
-  report.summary = s.str();
+  if (parameters.empty()) ThrowInputError(source, "parameters", "the box Polya conditions need a parameter box");
+  if (terms.empty()) ThrowInputError(source, "A", "no polynomial terms");
+  const std::size_t d = parameters.size();
+  // The scale-free form (problem_scaling.h), from A at the sample points.
+  const MatrixFunctionPtr A =
+      MakePolynomialFunction(terms, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(d)),
+                             Eigen::VectorXd::Ones(static_cast<Eigen::Index>(d)));
+  std::vector<Eigen::VectorXd> points = ProductPoints(SampleAxes(parameters, {}, options.min_axis_samples));
+  for (const Eigen::VectorXd& corner : BoxCorners(parameters)) points.push_back(corner);
+  const ProblemScaling scaling = FunctionScaling(*A, points);
+  const Eigen::VectorXd state = scaling.StateScale(A->rows());
+  const Eigen::VectorXd left = state.cwiseInverse() / scaling.time_scale;
+  std::vector<PolynomialTerm> scaled = terms;
+  for (PolynomialTerm& t : scaled) t.coefficient = left.asDiagonal() * t.coefficient * state.asDiagonal();
+  CertifyReport report = CertifyBoxPolynomialScaled(scaled, ScaleRates(parameters, scaling.time_scale), solver,
+                                                    ScaledCertifyOptions(options, scaling));
+  FinishCertifyReport(scaling, options, &report);
   return report;
 }
 

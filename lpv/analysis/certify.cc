@@ -4,9 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "lpv/analysis/box_polya.h"
+#include "lpv/analysis/certify_scaling.h"
+#include "lpv/analysis/lyapunov_equation.h"
 #include "lpv/analysis/lyapunov_lmi.h"
 #include "lpv/analysis/sample_points.h"
 #include "lpv/analysis/simplex_lyapunov.h"
@@ -29,12 +32,14 @@ struct RoundOutcome {
 
 RoundOutcome SolveRound(const MatrixFunction& A, const LyapunovBasis& basis,
                         const std::vector<Eigen::VectorXd>& samples, LmiSolver& solver,
-                        const CertifyOptions& options, CertifyReport* report) {
+                        const CertifyOptions& options, CertifyReport* report,
+                        const std::vector<std::string>& sample_labels = {}) {
   RoundOutcome outcome;
   LyapunovLmiOptions lmi_options;
   lmi_options.decay_rate = options.decay_rate;
   lmi_options.condition_bound = options.condition_bound;
   lmi_options.parameter_names = report->parameter_names;
+  lmi_options.sample_labels = sample_labels;
   const LyapunovLmi margin = BuildLyapunovLmi(A, basis, samples, report->rate_vertices, lmi_options);
   const auto start = std::chrono::steady_clock::now();
   LmiSolveOptions margin_solve = options.solve;
@@ -52,18 +57,22 @@ RoundOutcome SolveRound(const MatrixFunction& A, const LyapunovBasis& basis,
     const double t_star = solution.x(t);
     report->lmi_margin = t_star;
     if (t_star > 0.0) {
-      // Verified at the samples with half the margin (strictly inside),
-      // pulled inside P's bounds first: CSDP returns P <= I violated by
-      // ~1e-8, and without the pull its margin form always failed and fell
-      // back to the feasibility form, whose margin no other backend reports.
-      LmiSolution halved = solution;
-      PullInsideUnitBounds(margin.problem, {margin.P.front()}, {margin.P.begin() + 1, margin.P.end()},
-                           options.condition_bound, &halved.x);
-      halved.x(t) = 0.5 * t_star;
-      report->lmi_verdict = Verify(margin.problem, halved, options.verdict);
+      // Verified against what stability needs, P(rho_s) > 0 and M_s,v > 0
+      // strictly (the kCheck form), not against the margin form's
+      // normalisation I / kappa <= P <= I, which an interior-point solver
+      // meets only to its tolerance: a fixed pull inside those bounds
+      // destroyed every solution whose t* was below the pull.
+      lmi_options.form = LyapunovLmiOptions::Form::kCheck;
+      const LyapunovLmi check = BuildLyapunovLmi(A, basis, samples, report->rate_vertices, lmi_options);
+      const std::vector<Eigen::MatrixXd> candidate = margin.Matrices(solution.x);
+      LmiSolution point;
+      point.status = solution.status;
+      point.solver = solution.solver;
+      point.x = CheckFormPoint(check, candidate);
+      report->lmi_verdict = Verify(check.problem, point, options.verdict);
       if (report->lmi_verdict.verdict == Verdict::kFeasible) {
         outcome.have_candidate = true;
-        outcome.P = margin.Matrices(halved.x);
+        outcome.P = candidate;
       }
     }
   }
@@ -82,9 +91,13 @@ RoundOutcome SolveRound(const MatrixFunction& A, const LyapunovBasis& basis,
     } else if (report->lmi_verdict.verdict == Verdict::kInfeasible) {
       report->verdict = Verdict::kInfeasible;
       report->guarantee = CertificateGuarantee::kNone;
+      report->note = "no Lyapunov function of the class with a condition ratio below " +
+                     FormatNumber(report->lmi_verdict.certificate.certified_radius) + " exists at the " +
+                     std::to_string(samples.size()) + " sample point" + (samples.size() == 1 ? "" : "s");
     } else {
       report->verdict = Verdict::kUnknown;
       report->guarantee = CertificateGuarantee::kNone;
+      report->note = "neither form gave a verified answer (" + report->lmi_verdict.summary + ")";
     }
   }
   report->solve_seconds +=
@@ -110,32 +123,15 @@ void CertifyAtVertices(const MatrixFunction& A, const std::vector<Eigen::VectorX
   }
 }
 
-void Finish(CertifyReport* report, double alpha) {
-  if (report->verdict == Verdict::kFeasible) {
-    report->certified_decay_rate = alpha + report->margin / (2.0 * report->p_max);
-  } else {
-    report->margin = 0.0;
-    report->certified_decay_rate = 0.0;
-  }
-  std::ostringstream s;
-  s << VerdictName(report->verdict) << " (" << report->lyapunov.ToString() << " P, "
-    << CertificateGuaranteeName(report->guarantee) << ")";
-  if (report->verdict == Verdict::kFeasible) {
-    s << ": margin " << FormatNumber(report->margin) << ", certified decay rate "
-      << FormatNumber(report->certified_decay_rate) << " 1/s";
-  } else if (report->verdict == Verdict::kInfeasible) {
-    s << ": " << report->lmi_verdict.summary;
-  }
-  s << "; frozen " << (report->frozen.stable ? "stable" : "unstable") << " at "
-    << report->frozen.points << " points; " << report->rounds << " round"
-    << (report->rounds == 1 ? "" : "s") << ", " << report->solves << " solve"
-    << (report->solves == 1 ? "" : "s");
-  report->summary = s.str();
-}
-
 void CheckCommon(const CertifyOptions& options) { options.Check(); }
 
 }  // namespace
+
+VerdictOptions StabilityVerdictOptions() {
+  VerdictOptions options;
+  options.min_certified_radius = kStabilityResolution;
+  return options;
+}
 
 void CertifyOptions::Check() const {
   if (!(decay_rate >= 0.0) || !std::isfinite(decay_rate)) {
@@ -179,20 +175,93 @@ const char* CertificateGuaranteeName(CertificateGuarantee g) {
   return "none";
 }
 
-CertifyReport Certify(const MatrixFunction& A, const ParameterSet& parameters, LmiSolver& solver,
-                      const CertifyOptions& options, bool vertex_convexity) {
-  CheckCommon(options);
-  const std::size_t d = parameters.size();
-  if (A.dims() != d) {
-    ThrowInputError("certify", "A",
-                    "is a function of " + std::to_string(A.dims()) + " parameters, the set has " +
-                        std::to_string(d));
+namespace {
+
+// A constant A whose eigenvalues are all in the open left half-plane (the
+// frozen check) is stable; when neither the Lyapunov equation nor the LMIs
+// could show it, a certificate that no Lyapunov function of condition ratio
+// below the resolution exists means that it is stable only at the
+// resolution of double precision (the Lyapunov operator's condition number
+// is then about 1 / eps): marginal, not infeasible.
+void MarginalIfFrozenStable(bool constant, CertifyReport* report) {
+  if (!constant || !report->frozen.stable || report->verdict == Verdict::kFeasible || report->marginal) return;
+  report->verdict = Verdict::kUnknown;
+  report->marginal = true;
+  report->note = "A is constant and its computed eigenvalues are all in the open left half-plane, but neither the "
+                 "Lyapunov equation's solution nor the LMIs gave a Lyapunov function that passes the check (" +
+                 report->lmi_verdict.summary +
+                 "): the Lyapunov operator is too ill-conditioned for double precision (a slow and a fast mode, "
+                 "or a mode near the imaginary axis)";
+}
+
+// A constant (scaled) A: X solves (A + alpha I)'X + X(A + alpha I) + I = 0,
+// P = X / lambda_max(X), verified at the one vertex like any constant P.
+// False (report untouched) when A + alpha I is not Hurwitz to working
+// precision or the check fails: the LMIs decide then.
+bool CertifyConstant(const Eigen::MatrixXd& a, std::size_t dims, const CertifyOptions& options,
+                     CertifyReport* report) {
+  const Eigen::Index n = a.rows();
+  const Eigen::MatrixXd shifted = a + options.decay_rate * Eigen::MatrixXd::Identity(n, n);
+  const auto start = std::chrono::steady_clock::now();
+  const std::optional<Eigen::MatrixXd> x = SolveLyapunov(shifted, Eigen::MatrixXd::Identity(n, n));
+  if (!x) return false;
+  const double top = x->cwiseAbs().maxCoeff();
+  if (!(top > 0.0) || !std::isfinite(top)) return false;
+  const Eigen::MatrixXd P = *x / top;
+  const MatrixFunctionPtr A = MakeConstantFunction(a, dims);
+  const Eigen::VectorXd point = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dims));
+  const VertexCheck check = CheckAtVertices(*A, {point}, P, options.decay_rate);
+  if (!check.passed) return false;
+  report->verdict = Verdict::kFeasible;
+  report->guarantee = CertificateGuarantee::kWholeSetConvexity;
+  report->lyapunov_equation = true;
+  report->method = "constant P from the Lyapunov equation (A is constant)";
+  report->P = {P};
+  report->margin = check.margin;
+  report->p_min = check.p_min;
+  report->p_max = check.p_max;
+  report->rounds = 1;
+  report->solver = "lyapunov-equation";
+  report->solver_status = SolverStatus::kSolved;
+  report->lmi_margin = std::numeric_limits<double>::quiet_NaN();
+  report->lmi_verdict = VerdictReport{};
+  report->lmi_verdict.verdict = Verdict::kFeasible;
+  report->lmi_verdict.solver = report->solver;
+  report->lmi_verdict.summary = "feasible: the Lyapunov equation's solution is positive definite and so is -(A'P + PA + 2aP)";
+  report->solve_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return true;
+}
+
+// True when A takes one value over the box: the same at every point given
+// and no slope over the whole box.
+bool IsConstantOver(const MatrixFunction& A, const std::vector<Eigen::VectorXd>& points, const ParameterSet& parameters) {
+  if (points.empty()) return false;
+  const Eigen::MatrixXd first = A.Evaluate(points.front());
+  for (const Eigen::VectorXd& rho : points) {
+    if (A.Evaluate(rho) != first) return false;
   }
-  if (A.rows() != A.cols() || A.rows() < 1) ThrowInputError("certify", "A", "must be square and non-empty");
+  if (parameters.empty()) return true;
+  for (const std::vector<double>& axis : A.Breakpoints()) {
+    if (!axis.empty()) return false;
+  }
+  const CellBound bound = A.Bound(parameters.Min(), parameters.Max());
+  for (double slope : bound.slope) {
+    if (slope != 0.0) return false;
+  }
+  return true;
+}
+
+// Certify's work on the scaled problem: A and the parameters' rates in
+// scaled units, options.decay_rate in units of sigma. The caller finishes
+// the report (FinishCertifyReport).
+CertifyReport CertifyScaled(const MatrixFunction& A, const ParameterSet& parameters, LmiSolver& solver,
+                            const CertifyOptions& options, bool vertex_convexity,
+                            const std::vector<std::vector<double>>& axes) {
+  const std::size_t d = parameters.size();
   CertifyReport report;
   report.lyapunov = options.lyapunov;
+  report.method = options.lyapunov.ToString() + " P";
   report.parameter_names = parameters.Names();
-  const std::vector<std::vector<double>> axes = SampleAxes(parameters, A.Breakpoints(), options.min_axis_samples);
   report.axes = axes;
   report.frozen = AnalyseFrozen(A, axes, report.parameter_names, options.frozen);
   report.basis = MakeLyapunovBasis(options.lyapunov, parameters);
@@ -203,22 +272,25 @@ CertifyReport Certify(const MatrixFunction& A, const ParameterSet& parameters, L
     hi(static_cast<Eigen::Index>(j)) = parameters[j].max();
   }
   const bool convexity = vertex_convexity && report.basis.size() == 1;
-  if (convexity) {
-    report.samples = BoxCorners(parameters);
-  } else {
-    report.samples = ProductPoints(axes);
+  report.samples = convexity ? BoxCorners(parameters) : ProductPoints(axes);
+  const bool constant = IsConstantOver(A, report.samples, parameters);
+  if (constant) {
+    CertifyReport lti = report;
+    lti.basis = MakeLyapunovBasis(LyapunovClass::Parse("constant"), parameters);
+    lti.rate_vertices = RateVertices(lti.basis, parameters);
+    lti.samples = {report.samples.front()};
+    if (CertifyConstant(A.Evaluate(report.samples.front()), d, options, &lti)) return lti;
   }
 
   for (report.rounds = 1; report.rounds <= options.max_rounds; ++report.rounds) {
     const RoundOutcome round = SolveRound(A, report.basis, report.samples, solver, options, &report);
     if (!round.have_candidate) {
-      Finish(&report, options.decay_rate);
+      MarginalIfFrozenStable(constant, &report);
       return report;
     }
     report.P = round.P;
     if (convexity) {
       CertifyAtVertices(A, report.samples, report.P[0], options.decay_rate, &report);
-      Finish(&report, options.decay_rate);
       return report;
     }
     report.whole_set = CheckWholeSet(A, report.basis, report.P, report.rate_vertices,
@@ -229,11 +301,11 @@ CertifyReport Certify(const MatrixFunction& A, const ParameterSet& parameters, L
       report.margin = report.whole_set.margin;
       report.p_min = report.whole_set.p_min;
       report.p_max = report.whole_set.p_max;
-      Finish(&report, options.decay_rate);
       return report;
     }
     report.verdict = Verdict::kUnknown;
     report.guarantee = CertificateGuarantee::kSamplesOnly;
+    report.note = "the P found at the samples fails between them (" + report.whole_set.summary + ")";
     if (report.whole_set.outcome == WholeSetCheck::Outcome::kInconclusive) break;
     bool added = false;
     for (const Eigen::VectorXd& point : report.whole_set.violation_points) {
@@ -245,7 +317,77 @@ CertifyReport Certify(const MatrixFunction& A, const ParameterSet& parameters, L
     if (!added) break;
   }
   report.rounds = std::min(report.rounds, options.max_rounds);
-  Finish(&report, options.decay_rate);
+  return report;
+}
+
+// A constant P for a polytope: A(alpha) = sum_i alpha_i A_i, the vertices as
+// samples (a constant P that works there works everywhere), A given by its
+// scaled vertices.
+CertifyReport CertifyPolytopeConstant(const std::vector<Eigen::MatrixXd>& vertices, LmiSolver& solver,
+                                      const CertifyOptions& options) {
+  const std::size_t nv = vertices.size();
+  const auto dims = static_cast<Eigen::Index>(nv);
+  const MatrixFunctionPtr A = WeightedSum(vertices);
+  CertifyReport report;
+  report.lyapunov = options.lyapunov;
+  report.method = "constant P";
+  report.frozen = AnalyseFrozenPolytope(vertices, options.frozen);
+  report.basis = HomogeneousBasis(nv, 0);
+  report.rate_vertices = {Eigen::VectorXd::Zero(dims)};
+  std::vector<std::string> labels;
+  labels.reserve(nv);
+  for (std::size_t i = 0; i < nv; ++i) {
+    report.parameter_names.push_back("alpha" + std::to_string(i + 1));
+    labels.push_back("vertex " + std::to_string(i + 1));
+  }
+  report.samples = SimplexVertices(nv);
+  report.rounds = 1;
+  bool constant = true;
+  for (const Eigen::MatrixXd& v : vertices) constant = constant && v == vertices.front();
+  if (constant) {
+    CertifyReport lti = report;
+    lti.samples = {report.samples.front()};
+    if (CertifyConstant(vertices.front(), nv, options, &lti)) {
+      lti.P = {lti.P.front()};
+      return lti;
+    }
+  }
+  const RoundOutcome round = SolveRound(*A, report.basis, report.samples, solver, options, &report, labels);
+  if (round.have_candidate) {
+    report.P = round.P;
+    CertifyAtVertices(*A, report.samples, report.P[0], options.decay_rate, &report);
+  }
+  MarginalIfFrozenStable(constant, &report);
+  return report;
+}
+
+}  // namespace
+
+CertifyReport Certify(const MatrixFunction& A, const ParameterSet& parameters, LmiSolver& solver,
+                      const CertifyOptions& options, bool vertex_convexity) {
+  CheckCommon(options);
+  const std::size_t d = parameters.size();
+  if (A.dims() != d) {
+    ThrowInputError("certify", "A",
+                    "is a function of " + std::to_string(A.dims()) + " parameters, the set has " +
+                        std::to_string(d));
+  }
+  if (A.rows() != A.cols() || A.rows() < 1) ThrowInputError("certify", "A", "must be square and non-empty");
+  const std::vector<std::vector<double>> axes = SampleAxes(parameters, A.Breakpoints(), options.min_axis_samples);
+  std::vector<Eigen::VectorXd> points = ProductPoints(axes);
+  for (const Eigen::VectorXd& corner : BoxCorners(parameters)) points.push_back(corner);
+  // The scale-free form (problem_scaling.h): the states balanced when every
+  // part of A can be rescaled exactly, the time scale always.
+  ProblemScaling scaling = FunctionScaling(A, points);
+  const Eigen::VectorXd d_state = scaling.StateScale(A.rows());
+  MatrixFunctionPtr scaled = RescaledFunction(A, d_state.cwiseInverse() / scaling.time_scale, d_state);
+  if (!scaled) {
+    scaling = FunctionScaling(A, points, false);
+    scaled = Scaled(1.0 / scaling.time_scale, Borrowed(A));
+  }
+  CertifyReport report = CertifyScaled(*scaled, ScaleRates(parameters, scaling.time_scale), solver,
+                                       ScaledCertifyOptions(options, scaling), vertex_convexity, axes);
+  FinishCertifyReport(scaling, options, &report);
   return report;
 }
 
@@ -258,25 +400,12 @@ CertifyReport CertifyModel(const LpvModel& model, LmiSolver& solver, const Certi
                                                  "its own Polya conditions (affine or poly:G with a Polya order)");
     }
     if (options.lyapunov.kind != LyapunovClass::Kind::kConstant) return CertifyPolytope(model, solver, options);
-    // A(alpha) = sum_i alpha_i A_i as a linear function of the weights, the
-    // vertices as samples: a constant P that works there works everywhere.
-    const std::size_t nv = model.n_vertices();
-    const auto dims = static_cast<Eigen::Index>(nv);
-    const MatrixFunctionPtr A = WeightFunction(a, nv);
-    CertifyReport report;
-    report.lyapunov = options.lyapunov;
-    report.frozen = AnalyseFrozenPolytope(a.matrices(), options.frozen);
-    report.basis = HomogeneousBasis(nv, 0);
-    report.rate_vertices = {Eigen::VectorXd::Zero(dims)};
-    for (std::size_t i = 0; i < nv; ++i) report.parameter_names.push_back("alpha" + std::to_string(i + 1));
-    report.samples = SimplexVertices(nv);
-    report.rounds = 1;
-    const RoundOutcome round = SolveRound(*A, report.basis, report.samples, solver, options, &report);
-    if (round.have_candidate) {
-      report.P = round.P;
-      CertifyAtVertices(*A, report.samples, report.P[0], options.decay_rate, &report);
-    }
-    Finish(&report, options.decay_rate);
+    const ProblemScaling scaling = ComputeProblemScaling(a.matrices());
+    std::vector<Eigen::MatrixXd> vertices;
+    vertices.reserve(a.matrices().size());
+    for (const Eigen::MatrixXd& v : a.matrices()) vertices.push_back(scaling.ScaleState(v));
+    CertifyReport report = CertifyPolytopeConstant(vertices, solver, ScaledCertifyOptions(options, scaling));
+    FinishCertifyReport(scaling, options, &report);
     return report;
   }
   if (options.box_conditions == CertifyOptions::BoxConditions::kPolya) return CertifyBoxPolya(model, solver, options);
@@ -286,17 +415,25 @@ CertifyReport CertifyModel(const LpvModel& model, LmiSolver& solver, const Certi
 
 VertexCheck CheckAtVertices(const MatrixFunction& A, const std::vector<Eigen::VectorXd>& vertices,
                             const Eigen::MatrixXd& P, double decay) {
-  const SmallestEigenvalue p = SmallestSymmetricEigenvalue(P);
+  const DefinitenessBound p = PositiveDefiniteBound(P);
   VertexCheck check;
-  check.passed = p.value > p.allowance;
+  check.passed = p.positive;
   check.margin = std::numeric_limits<double>::infinity();
-  check.p_min = p.value;
+  check.p_min = p.lower;
   check.p_max = p.largest;
+  const Eigen::Index n = P.rows();
+  // Forming -(A'P + PA + 2 decay P): each entry is a sum of 2n + 1 products
+  // (plus the symmetrisation), within gamma_(2n+3) of the same sum of
+  // magnitudes (Higham, Lemma 3.3).
+  const double gamma = RoundingGamma(static_cast<int>(2 * n + 3));
+  const Eigen::MatrixXd abs_p = P.cwiseAbs();
   for (const Eigen::VectorXd& rho : vertices) {
     const Eigen::MatrixXd a = A.Evaluate(rho);
-    const SmallestEigenvalue m = SmallestSymmetricEigenvalue(-(a.transpose() * P + P * a + 2.0 * decay * P));
-    check.passed = check.passed && m.value > m.allowance;
-    check.margin = std::min(check.margin, m.value - m.allowance);
+    const Eigen::MatrixXd abs_a = a.cwiseAbs();
+    const Eigen::MatrixXd error = gamma * (abs_a.transpose() * abs_p + abs_p * abs_a + 2.0 * std::abs(decay) * abs_p);
+    const DefinitenessBound m = PositiveDefiniteBound(-(a.transpose() * P + P * a + 2.0 * decay * P), error);
+    check.passed = check.passed && m.positive;
+    check.margin = std::min(check.margin, m.lower);
   }
   return check;
 }

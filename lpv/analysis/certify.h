@@ -13,6 +13,12 @@
 //     added to the samples and the LMI is solved again (constraint
 //     generation between grid points), up to max_rounds times.
 //
+// Every path first puts the problem in its scale-free form
+// (problem_scaling.h: states balanced by a diagonal D, time scaled by
+// sigma, both powers of two, so that the scaled problem is exactly the
+// original one in other units) and solves and checks there; the report
+// gives P in the original coordinates and every rate in 1/s.
+//
 // Verdicts: feasible only when a P passed step 3 over the whole box (or,
 // for a constant P and an A that is affine on a polytope or multi-affine on
 // the box, at every vertex, which covers the set by convexity); infeasible
@@ -22,6 +28,23 @@
 // below the radius, at least 1e6, reported as infeasibility_radius; see
 // lyapunov_lmi.h); unknown otherwise. Each report names the kind of
 // guarantee.
+//
+// A constant A (an LTI loop) is decided first by the Lyapunov equation
+// (lyapunov_equation.h, O(n^3)): when A + alpha I is Hurwitz its solution is
+// verified like any P and the verdict is feasible; otherwise the LMIs
+// decide.
+//
+// Resolution: an infeasibility certificate excludes only the Lyapunov
+// functions whose condition ratio (||P|| / min(lambda_min(P),
+// lambda_min(-Vdot)) in the scaled problem, see CertifyReport) is below
+// R = verdict.min_certified_radius (kStabilityResolution, 1e10), so a
+// verified P whose ratio is
+// above R is not reported as feasible either: the verdict is then unknown
+// with `marginal` set (a Lyapunov function exists, but stability holds by
+// a relative margin below 1 / R, at the resolution of double precision).
+// So two backends can never give contradicting verified verdicts: a
+// feasible P has a ratio below R and every accepted certificate excludes
+// all such P.
 #ifndef LPV_ANALYSIS_CERTIFY_H_
 #define LPV_ANALYSIS_CERTIFY_H_
 
@@ -33,12 +56,22 @@
 #include "lpv/analysis/frozen_analysis.h"
 #include "lpv/analysis/lyapunov_basis.h"
 #include "lpv/analysis/matrix_function.h"
+#include "lpv/analysis/problem_scaling.h"
 #include "lpv/analysis/whole_set_check.h"
 #include "lpv/lmi/lmi_solver.h"
 #include "lpv/lmi/verdict.h"
 #include "lpv/model/lpv_model.h"
 
 namespace lpv {
+
+/// The resolution of stability verdicts: in the scale-free form of a
+/// certification, a Lyapunov function whose condition ratio is below it is
+/// what "feasible" means, and an infeasibility certificate must exclude all
+/// of them (file comment).
+constexpr double kStabilityResolution = 1e10;
+
+/// VerdictOptions with min_certified_radius = kStabilityResolution.
+VerdictOptions StabilityVerdictOptions();
 
 /// Options of Certify (defaults here only).
 struct CertifyOptions {
@@ -64,7 +97,9 @@ struct CertifyOptions {
   /// margin form's decision vector, starts the first margin solve there (it
   /// is never passed to the feasibility form).
   LmiSolveOptions solve;
-  VerdictOptions verdict;
+  /// Verdict tolerances; min_certified_radius is the resolution (file
+  /// comment).
+  VerdictOptions verdict = StabilityVerdictOptions();
   WholeSetCheckOptions whole_set;
   FrozenAnalysisOptions frozen;
   /// Throws InputError (source "certify options") for invalid values.
@@ -89,21 +124,53 @@ const char* CertificateGuaranteeName(CertificateGuarantee g);
 struct CertifyReport {
   Verdict verdict = Verdict::kUnknown;
   CertificateGuarantee guarantee = CertificateGuarantee::kNone;
-  /// Feasible: certified lower bound of lambda_min(-(A'P + PA + 2 alpha P +
-  /// dP/dt)) over the set and the rates, with p_min I <= P <= p_max I over
-  /// the set (P normalised by P <= I at the samples when the margin form
-  /// found it, by P >= I when the feasibility form did). 0 otherwise.
-  double margin = 0.0;
-  /// Feasible: alpha + margin / (2 p_max): a certified exponential decay
-  /// rate of |x| in the metric of P [1/s].
+  /// Feasible: alpha + margin / (2 p_max), a certified exponential decay
+  /// rate of |x| in the metric of P [1/s] (coordinate-free: the figure to
+  /// compare between classes and backends). 0 otherwise.
   double certified_decay_rate = 0.0;
+  /// Feasible: certified_decay_rate / scaling.reference_rate, the decay
+  /// rate in units of A's own rate: the same for A and cA. 0 otherwise.
+  double scale_free_margin = 0.0;
+  /// Feasible: certified lower bound of lambda_min(-(A'P + PA + 2 alpha P +
+  /// dP/dt)) over the set and the rates [1/s], with p_min I <= P <= p_max I
+  /// over the set, both in the scaled state coordinates z = D^{-1} x (P
+  /// normalised by P <= I at the samples when the margin form found it, by
+  /// P >= I when the feasibility form did). 0 otherwise.
+  double margin = 0.0;
   double p_min = 0.0, p_max = 0.0;
-  /// The margin-form optimum t* of the last solve (NaN when not solved).
+  /// A verified P (feasible or marginal): ||x_P||_2 / min(p_min, margin /
+  /// sigma), x_P the P_k's entries (upper triangles) in the scaled problem:
+  /// the norm of the point that P gives in the feasibility form (P >= I,
+  /// -Vdot >= I), which an infeasibility certificate of radius R excludes
+  /// when it is below R. NaN otherwise.
+  double condition_ratio = 0.0;
+  /// A P passed the whole-set check but its condition_ratio is at least
+  /// verdict.min_certified_radius: the verdict is unknown (see the file
+  /// comment), margin and certified_decay_rate are 0, and these keep the
+  /// figures of that P.
+  bool marginal = false;
+  double marginal_decay_rate = 0.0;
+  /// The margin-form optimum t* of the last solve [1/s] (NaN when not
+  /// solved).
   double lmi_margin = 0.0;
+  /// The scale-free form the problem was solved and checked in.
+  ProblemScaling scaling;
+  /// A is constant and Hurwitz: P solves the Lyapunov equation (no LMI was
+  /// solved; lyapunov_equation.h). The verdict is then exact (Lyapunov's
+  /// theorem), so the resolution rule does not apply.
+  bool lyapunov_equation = false;
+  /// What was certified, for the summary: "affine P", "affine homogeneous P
+  /// on the simplex, Polya order 0", ...
+  std::string method;
+  /// Unknown or infeasible: what the verdict rests on (one phrase; may be
+  /// empty).
+  std::string note;
   FrozenAnalysis frozen;
   LyapunovClass lyapunov;
   LyapunovBasis basis;
-  std::vector<Eigen::MatrixXd> P;  ///< the certificate's P_k (feasible)
+  /// The certificate's P_k (feasible or marginal), in the original state
+  /// coordinates: V = x' P(rho) x.
+  std::vector<Eigen::MatrixXd> P;
   std::vector<Eigen::VectorXd> samples;
   std::vector<Eigen::VectorXd> rate_vertices;
   std::vector<std::string> parameter_names;
@@ -142,9 +209,11 @@ CertifyReport Certify(const MatrixFunction& A, const ParameterSet& parameters, L
 CertifyReport CertifyModel(const LpvModel& model, LmiSolver& solver, const CertifyOptions& options);
 
 /// The vertex check of a constant P (vertex convexity): P > 0 and
-/// -(A'P + PA + 2 decay P) > 0 at every vertex, each above its rounding
-/// allowance; margin = the smallest lambda_min less its allowance over the
-/// vertices, p_min / p_max = P's extreme eigenvalues.
+/// -(A'P + PA + 2 decay P) > 0 at every vertex, each proven by
+/// PositiveDefiniteBound (symmetric_eigen.h) with the rounding of forming
+/// the matrix, gamma_(2n+3) (|A'||P| + |P||A| + 2 decay |P|), as its error;
+/// margin = the smallest rigorous lower bound of lambda_min over the
+/// vertices, p_min = P's, p_max = P's largest eigenvalue.
 struct VertexCheck {
   bool passed = false;
   double margin = 0.0;

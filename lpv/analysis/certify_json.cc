@@ -72,15 +72,28 @@ Json CertificateJson(const LyapunovBasis& basis, const std::vector<Eigen::Matrix
   return certificate;
 }
 
+Json ScalingJson(const ProblemScaling& scaling) {
+  Json j;
+  j["time_scale"] = scaling.time_scale;
+  j["state_scale"] = VectorJson(scaling.state_scale);
+  j["reference_rate"] = scaling.reference_rate;
+  return j;
+}
+
 Json CertifyReportJson(const CertifyReport& report, double decay) {
   Json j;
   j["verdict"] = VerdictName(report.verdict);
+  j["certified_decay_rate"] = report.certified_decay_rate;
+  j["scale_free_margin"] = report.scale_free_margin;
   j["margin"] = report.margin;
   j["frozen"] = report.frozen.stable ? "stable" : "unstable";
   j["guarantee"] = CertificateGuaranteeName(report.guarantee);
   j["lyapunov"] = report.lyapunov.ToString();
   j["decay"] = decay;
-  j["certified_decay_rate"] = report.certified_decay_rate;
+  j["marginal"] = report.marginal;
+  j["condition_ratio"] = NumberOrNull(report.condition_ratio);
+  if (report.marginal) j["marginal_decay_rate"] = report.marginal_decay_rate;
+  j["scaling"] = ScalingJson(report.scaling);
   j["p_min"] = report.p_min;
   j["p_max"] = report.p_max;
   j["lmi_margin"] = NumberOrNull(report.lmi_margin);
@@ -113,14 +126,16 @@ Json CertifyReportJson(const CertifyReport& report, double decay) {
   frozen["unstable"] = unstable;
   frozen["unstable_points"] = report.frozen.unstable_points;
   j["frozen_check"] = frozen;
-  if (report.verdict == Verdict::kFeasible) {
+  if (report.verdict == Verdict::kFeasible || report.marginal) {
     j["certificate"] = CertificateJson(report.basis, report.P);
   }
   if (report.verdict == Verdict::kInfeasible) {
     // What the certificate excludes: every P of the class (scaled to P >= I,
-    // -Vdot >= I at the samples) with coefficients of norm below this.
+    // -Vdot >= I at the samples, in the scale-free form) with coefficients
+    // of norm below this: every condition ratio below it.
     j["infeasibility_radius"] = NumberOrNull(report.lmi_verdict.certificate.certified_radius);
   }
+  if (!report.note.empty()) j["note"] = report.note;
   j["lmi_check"] = report.lmi_verdict.summary;
   j["summary"] = report.summary;
   return j;

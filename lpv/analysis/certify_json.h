@@ -18,10 +18,17 @@ nlohmann::ordered_json VectorJson(const Eigen::VectorXd& v);
 /// x, or null when it is not finite (JSON has no NaN or infinity).
 nlohmann::ordered_json NumberOrNull(double x);
 
+/// The scaling of a report: {"time_scale", "state_scale", "reference_rate"}.
+nlohmann::ordered_json ScalingJson(const ProblemScaling& scaling);
+
 /// The report as one object with the keys
-///   "verdict" (feasible | infeasible | unknown), "margin" (> 0 when
-///   feasible; see CertifyReport::margin), "frozen" (stable | unstable),
-///   "guarantee", "lyapunov", "decay", "certified_decay_rate", "p_min",
+///   "verdict" (feasible | infeasible | unknown), "certified_decay_rate"
+///   [1/s] (the figure to compare; 0 unless feasible), "scale_free_margin"
+///   (its ratio to A's reference rate), "margin" (> 0 when feasible; see
+///   CertifyReport::margin), "frozen" (stable | unstable), "guarantee",
+///   "lyapunov", "decay", "marginal" (bool), "condition_ratio" (of a
+///   verified P; null otherwise), "marginal_decay_rate" (marginal only),
+///   "scaling" (ScalingJson), "p_min",
 ///   "p_max", "lmi_margin" (t* of the last margin solve; null when none),
 ///   "rounds", "solves", "solver", "solver_status", "solve_seconds",
 ///   "samples" (count), "rate_vertices" (list of rate vectors),
@@ -29,10 +36,11 @@ nlohmann::ordered_json NumberOrNull(double x);
 ///   "frozen_check" {"points", "subdivisions", "worst_abscissa" {"label",
 ///   "rho", "spectral_abscissa", "min_damping"}, "worst_damping" {...},
 ///   "unstable" [labels]},
-///   "certificate" (feasible only) {"basis": [exponent vectors], "offset",
+///   "certificate" (feasible or marginal) {"basis": [exponent vectors], "offset",
 ///   "scale", "P": [matrices]}, "infeasibility_radius" (infeasible only: the
 ///   certificate excludes every P of the class, scaled to P >= I and
 ///   -Vdot >= I at the samples, with coefficients of norm below it),
+///   "note" (what an unknown or infeasible verdict rests on, when known),
 ///   "lmi_check" (the verdict summary),
 ///   "summary".
 /// `decay` is the requested decay rate alpha.

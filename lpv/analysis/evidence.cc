@@ -11,6 +11,7 @@
 
 #include "lpv/analysis/box_polya.h"
 #include "lpv/analysis/certify_json.h"
+#include "lpv/analysis/problem_scaling.h"
 #include "lpv/analysis/symmetric_eigen.h"
 #include "lpv/analysis/sample_points.h"
 #include "lpv/analysis/simplex_lyapunov.h"
@@ -236,6 +237,12 @@ EvidencePackage ReadEvidence(const std::string& dir) {
       if (package.P.size() != package.basis.size()) {
         ThrowInputError(path, "certificate.P", "one matrix per basis term is required");
       }
+      if (result.contains("scaling")) {
+        const nlohmann::json& sc = result.at("scaling");
+        package.scaling.time_scale = sc.at("time_scale").get<double>();
+        package.scaling.state_scale = VectorFrom(sc.at("state_scale"), path, "result.scaling.state_scale");
+        package.scaling.reference_rate = sc.value("reference_rate", 0.0);
+      }
     }
   } catch (const nlohmann::json::exception& e) {
     ThrowInputError(path, "", std::string("malformed evidence document: ") + e.what());
@@ -255,7 +262,39 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
     return check;
   }
   if (!system.A) return fail("no system");
-  const MatrixFunction& A = *system.A;
+  const MatrixFunction& A_given = *system.A;
+  // The check runs in the scale-free form the certificate was found in
+  // (problem_scaling.h). Any powers of two give an exact change of units, so
+  // the recorded ones are only required to be powers of two: the check is
+  // of the original system whatever they are.
+  const ProblemScaling& scaling = package.scaling;
+  auto power_of_two = [](double v) {
+    int e = 0;
+    return v > 0.0 && std::isfinite(v) && std::frexp(v, &e) == 0.5;
+  };
+  if (!power_of_two(scaling.time_scale)) return fail("the recorded time scale is not a power of two");
+  if (scaling.state_scale.size() != 0 && scaling.state_scale.size() != A_given.rows()) {
+    return fail("the recorded state scale does not match the number of states");
+  }
+  for (Eigen::Index i = 0; i < scaling.state_scale.size(); ++i) {
+    if (!power_of_two(scaling.state_scale(i))) return fail("a recorded state scale is not a power of two");
+  }
+  const Eigen::VectorXd state = scaling.StateScale(A_given.rows());
+  MatrixFunctionPtr scaled_a = RescaledFunction(A_given, state.cwiseInverse() / scaling.time_scale, state);
+  if (!scaled_a) {
+    if (!(state.array() == 1.0).all()) return fail("this system's A cannot be put in the recorded state scaling");
+    scaled_a = Scaled(1.0 / scaling.time_scale, system.A);
+  }
+  const MatrixFunction& A = *scaled_a;
+  const double sigma = scaling.time_scale;
+  const double decay = package.decay / sigma;
+  std::vector<Eigen::MatrixXd> scaled_p;
+  for (const Eigen::MatrixXd& p : package.P) {
+    if (p.rows() != A_given.rows() || p.cols() != A_given.rows()) {
+      return fail("a P_k is not " + std::to_string(A_given.rows()) + " x " + std::to_string(A_given.rows()));
+    }
+    scaled_p.push_back(scaling.ToScaledLyapunov(p));
+  }
   const std::size_t d = system.polytope ? system.vertices : system.parameters.size();
   if (A.dims() != d || package.basis.dims() != d) return fail("the system and the certificate disagree on the parameters");
   if (system.polytope != (package.polytope_vertices > 0) || (system.polytope && package.polytope_vertices != d)) {
@@ -270,7 +309,7 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
     }
   }
   // The certificate's data.
-  const Eigen::Index n = A.rows();
+  const Eigen::Index n = A_given.rows();
   if (package.basis.size() == 0 || package.P.size() != package.basis.size()) return fail("one P_k per basis term is required");
   for (const Eigen::MatrixXd& P : package.P) {
     if (P.rows() != n || P.cols() != n || !P.allFinite() ||
@@ -317,9 +356,9 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
     }
     const std::vector<Eigen::VectorXd> vertices =
         system.polytope ? SimplexVertices(d) : BoxCorners(system.parameters);
-    const VertexCheck vertex = CheckAtVertices(A, vertices, package.P[0], package.decay);
+    const VertexCheck vertex = CheckAtVertices(A, vertices, scaled_p[0], decay);
     check.passed = vertex.passed;
-    check.margin = vertex.margin;
+    check.margin = sigma * vertex.margin;
     s << " at " << vertices.size() << " vertices (vertex convexity): margin " << FormatNumber(check.margin);
   } else if (package.guarantee == refinement && !system.polytope) {
     LyapunovBasis basis = package.basis;
@@ -328,16 +367,16 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
         return fail("P depends on a parameter whose rate is unbounded");
       }
     }
-    const std::vector<Eigen::VectorXd> rates = RateVertices(basis, system.parameters);
+    const std::vector<Eigen::VectorXd> rates = RateVertices(basis, ScaleRates(system.parameters, sigma));
     if (package.axes.size() != d) return fail("the recorded axes do not match the parameters");
     Eigen::VectorXd lo(static_cast<Eigen::Index>(d)), hi(static_cast<Eigen::Index>(d));
     for (std::size_t j = 0; j < d; ++j) {
       lo(static_cast<Eigen::Index>(j)) = system.parameters[j].min();
       hi(static_cast<Eigen::Index>(j)) = system.parameters[j].max();
     }
-    const WholeSetCheck w = CheckWholeSet(A, basis, package.P, rates, package.decay, lo, hi, package.axes, options);
+    const WholeSetCheck w = CheckWholeSet(A, basis, scaled_p, rates, decay, lo, hi, package.axes, options);
     check.passed = w.outcome == WholeSetCheck::Outcome::kCertified;
-    check.margin = w.margin;
+    check.margin = sigma * w.margin;
     check.cells = w.cells;
     s << " over the whole box: " << w.summary;
   } else if (package.guarantee == polya && system.polytope) {
@@ -352,11 +391,11 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
     if (degree >= 1 && !std::isfinite(system.simplex_rate)) {
       return fail("P depends on the weights but the model's simplex_rate is unbounded");
     }
-    const double nu = degree >= 1 ? system.simplex_rate : 0.0;
-    const PolyaCheck p = CheckPolyaCertificate(vertices, degree, package.P, settings.value("polya_order", 0),
-                                               package.decay, SimplexRateVertices(d, nu));
+    const double nu = degree >= 1 ? system.simplex_rate / sigma : 0.0;
+    const PolyaCheck p = CheckPolyaCertificate(vertices, degree, scaled_p, settings.value("polya_order", 0), decay,
+                                               SimplexRateVertices(d, nu));
     check.passed = p.passed;
-    check.margin = p.margin;
+    check.margin = sigma * p.margin;
     s << " by " << p.coefficients << " Polya coefficients: margin " << FormatNumber(p.margin);
   } else if (package.guarantee == box_polya && !system.polytope) {
     if (system.polynomial.empty()) return fail("Bernstein coefficient conditions need a polynomial A over the box");
@@ -368,11 +407,14 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
     }
     const int order = settings.value("polya_order", 0);
     if (order < 0 || order > 12) return fail("invalid recorded polya_order");
-    const BoxPolyaData data = BuildBoxPolyaData(system.polynomial, system.parameters, package.basis, order,
-                                                package.decay, RateVertices(package.basis, system.parameters));
-    const BoxPolyaCheck p = CheckBoxPolyaCertificate(data, package.P);
+    std::vector<PolynomialTerm> terms = system.polynomial;
+    for (PolynomialTerm& t : terms) t.coefficient = (state.cwiseInverse() / sigma).asDiagonal() * t.coefficient * state.asDiagonal();
+    const ParameterSet scaled_parameters = ScaleRates(system.parameters, sigma);
+    const BoxPolyaData data = BuildBoxPolyaData(terms, scaled_parameters, package.basis, order, decay,
+                                                RateVertices(package.basis, scaled_parameters));
+    const BoxPolyaCheck p = CheckBoxPolyaCertificate(data, scaled_p);
     check.passed = p.passed;
-    check.margin = p.margin;
+    check.margin = sigma * p.margin;
     s << " by " << p.coefficients << " Bernstein coefficients over the box: margin " << FormatNumber(p.margin);
   } else {
     return fail("the guarantee '" + package.guarantee + "' does not apply to this system");

@@ -23,6 +23,7 @@
 
 #include "lpv/analysis/certify.h"
 #include "lpv/analysis/matrix_function.h"
+#include "lpv/analysis/problem_scaling.h"
 #include "lpv/model/parameter.h"
 #include "lpv/model/parameter_matrix.h"
 
@@ -68,6 +69,9 @@ struct EvidencePackage {
   std::string guarantee;  ///< as recorded
   std::string verdict;    ///< as recorded
   double margin = 0.0;    ///< as recorded
+  /// The scale-free form the certificate was found and is checked in (as
+  /// recorded; identity for packages without one).
+  ProblemScaling scaling;
   /// The content of a listed file (InputError when not listed).
   const std::string& File(const std::string& name) const;
 };

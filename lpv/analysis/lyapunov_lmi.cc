@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "lpv/analysis/certify.h"
 #include "lpv/core/error.h"
@@ -49,6 +50,18 @@ bool SolveCoefficientForm(const LmiProblem& problem, bool margin, VariableId t, 
   return report->lmi_margin > 0.0;
 }
 
+VerdictReport CoefficientCheckVerdict(bool passed, std::size_t coefficients, const std::string& kind,
+                                      const LmiSolution& solution) {
+  VerdictReport v;
+  v.verdict = passed ? Verdict::kFeasible : Verdict::kUnknown;
+  v.solver = solution.solver;
+  v.solver_status = solution.status;
+  v.summary = std::string(passed ? "feasible" : "unknown") + ": " + std::to_string(coefficients) + " " + kind +
+              " coefficients recomputed from the P_k" +
+              (passed ? ", all positive definite" : ", not all positive definite");
+  return v;
+}
+
 std::string RateLabel(const Eigen::VectorXd& v) {
   std::string s = "rate=(";
   for (Eigen::Index j = 0; j < v.size(); ++j) {
@@ -83,6 +96,13 @@ std::string PointLabel(const std::vector<std::string>& names, const Eigen::Vecto
   return rho.size() > 1 ? s + ")" : s;
 }
 
+Eigen::VectorXd CheckFormPoint(const LyapunovLmi& check, const std::vector<Eigen::MatrixXd>& P) {
+  if (P.size() != check.P.size()) throw std::invalid_argument("CheckFormPoint: one matrix per P_k");
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(check.problem.num_scalars());
+  for (std::size_t k = 0; k < P.size(); ++k) check.problem.SetVariableValue(check.P[k], P[k], &x);
+  return x;
+}
+
 std::vector<Eigen::MatrixXd> LyapunovLmi::Matrices(const Eigen::VectorXd& x) const {
   std::vector<Eigen::MatrixXd> values;
   for (VariableId v : P) values.push_back(problem.VariableValue(v, x));
@@ -112,7 +132,11 @@ LyapunovLmi BuildLyapunovLmi(const MatrixFunction& A, const LyapunovBasis& basis
     ThrowInputError(kSource, "condition_bound", "must be finite and > 1",
                     FormatNumber(options.condition_bound));
   }
+  if (!options.sample_labels.empty() && options.sample_labels.size() != samples.size()) {
+    ThrowInputError(kSource, "sample_labels", "must have one label per sample");
+  }
   const bool margin = options.form == LyapunovLmiOptions::Form::kMargin;
+  const bool check = options.form == LyapunovLmiOptions::Form::kCheck;
   const int n = static_cast<int>(A.rows());
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
 
@@ -134,9 +158,13 @@ LyapunovLmi BuildLyapunovLmi(const MatrixFunction& A, const LyapunovBasis& basis
   };
 
   const bool constant = basis.size() == 1;
-  // kMargin: I / kappa <= P(rho_s) <= I; kFeasibility: P(rho_s) >= I.
-  const double lower = margin ? 1.0 / options.condition_bound : 1.0;
-  const std::string lower_name = margin ? "P >= I/kappa" : "P >= I";
+  // kMargin: I / kappa <= P(rho_s) <= I; kFeasibility: P(rho_s) >= I;
+  // kCheck: P(rho_s) > 0.
+  const double lower = margin ? 1.0 / options.condition_bound : check ? 0.0 : 1.0;
+  const std::string lower_name = margin ? "P >= I/kappa" : check ? "P > 0" : "P >= I";
+  auto label_of = [&](std::size_t s) {
+    return options.sample_labels.empty() ? PointLabel(options.parameter_names, samples[s]) : options.sample_labels[s];
+  };
   if (constant) {
     problem.AddLmi(lower_name, problem.Var(lmi.P[0]) - LmiExpression::Constant(lower * I));
     if (margin) problem.AddLmi("P <= I", LmiExpression::Constant(I) - problem.Var(lmi.P[0]));
@@ -151,7 +179,7 @@ LyapunovLmi BuildLyapunovLmi(const MatrixFunction& A, const LyapunovBasis& basis
     }
     values.push_back(basis.Values(rho));
     if (constant) continue;
-    const std::string label = PointLabel(options.parameter_names, rho);
+    const std::string label = label_of(s);
     const LmiExpression P = combination(values.back());
     problem.AddLmi(lower_name + " at " + label, P - LmiExpression::Constant(lower * I), 0.0, role);
     if (margin) problem.AddLmi("P <= I at " + label, LmiExpression::Constant(I) - P, 0.0, role);
@@ -161,10 +189,8 @@ LyapunovLmi BuildLyapunovLmi(const MatrixFunction& A, const LyapunovBasis& basis
     const Eigen::VectorXd& rho = samples[s];
     const Eigen::MatrixXd a = A.Evaluate(rho);
     largest_a = std::max(largest_a, a.norm());
-    if (!a.allFinite()) {
-      ThrowInputError(kSource, "A", "non-finite entry at " + PointLabel(options.parameter_names, rho));
-    }
-    const std::string label = PointLabel(options.parameter_names, rho);
+    if (!a.allFinite()) ThrowInputError(kSource, "A", "non-finite entry at " + label_of(s));
+    const std::string label = label_of(s);
     for (const Eigen::VectorXd& v : rate_vertices) {
       if (static_cast<std::size_t>(v.size()) != basis.dims() || !v.allFinite()) {
         ThrowInputError(kSource, "rate_vertices",
@@ -185,7 +211,8 @@ LyapunovLmi BuildLyapunovLmi(const MatrixFunction& A, const LyapunovBasis& basis
       if (margin) M -= problem.Scaled(lmi.t, I);
       const std::string name = "lyapunov at " + label +
                                (rate_vertices.size() > 1 || v.size() > 0 ? ", " + RateLabel(v) : "");
-      problem.AddLmi(name, M, margin ? 0.0 : 1.0, constant && samples.size() == 1 ? LmiRole::kRequired : role);
+      problem.AddLmi(name, M, margin || check ? 0.0 : 1.0,
+                     constant && samples.size() == 1 ? LmiRole::kRequired : role);
     }
   }
   if (margin) {

@@ -28,7 +28,14 @@
 //    M >= I at the samples, have norm below R: that is, every P whose ratio
 //    ||P|| / min(lambda_min(P), lambda_min(M)) is below about R (a system
 //    with decay margin 1e-7 needs a ratio of 1e7). The verdict layer accepts
-//    R >= 1e6 (VerdictOptions::min_certified_radius); reports give R.
+//    R >= 1e10 in stability certification (certify.h: StabilityVerdictOptions);
+//    reports give R.
+//  - kCheck: P(rho_s) > 0 and M_s,v > 0 with margin 0, no t: the
+//    homogeneous conditions themselves, against which a candidate P from
+//    the margin form is verified (CheckFeasible's strict test), so that the
+//    verdict depends on what stability needs and not on the margin form's
+//    normalisation I / kappa <= P <= I, which a solver meets only to its
+//    tolerance.
 #ifndef LPV_ANALYSIS_LYAPUNOV_LMI_H_
 #define LPV_ANALYSIS_LYAPUNOV_LMI_H_
 
@@ -40,12 +47,13 @@
 #include "lpv/analysis/matrix_function.h"
 #include "lpv/lmi/lmi_problem.h"
 #include "lpv/lmi/lmi_solver.h"
+#include "lpv/lmi/verdict.h"
 
 namespace lpv {
 
 /// Options of BuildLyapunovLmi (defaults here only).
 struct LyapunovLmiOptions {
-  enum class Form { kMargin, kFeasibility };
+  enum class Form { kMargin, kFeasibility, kCheck };
   Form form = Form::kMargin;
   /// alpha >= 0 [1/s]: certified decay rate of |x| (dV/dt <= -2 alpha V).
   double decay_rate = 0.0;
@@ -53,6 +61,9 @@ struct LyapunovLmiOptions {
   double condition_bound = 1e4;
   /// Parameter names for the LMI names (empty: rho0, rho1, ...).
   std::vector<std::string> parameter_names;
+  /// One label per sample for the LMI names (empty: the point's
+  /// coordinates, PointLabel), e.g. "vertex 17" for a polytope's vertex.
+  std::vector<std::string> sample_labels;
 };
 
 /// The problem and the handles of its variables.
@@ -64,18 +75,24 @@ struct LyapunovLmi {
   std::vector<Eigen::MatrixXd> Matrices(const Eigen::VectorXd& x) const;
 };
 
+/// The P_k (one per basis term, in order) as a point of `check`, a kCheck
+/// form: its decision vector holds the P_k only. std::invalid_argument for
+/// a wrong count.
+Eigen::VectorXd CheckFormPoint(const LyapunovLmi& check, const std::vector<Eigen::MatrixXd>& P);
+
 /// Builds the problem for A (n x n, over the basis' parameters) at the
 /// samples (each with basis.dims() entries) and rate vertices (each with
 /// basis.dims() entries; at least one). LMIs, in this order:
 ///   per sample s: kMargin "P >= I/kappa at <s>" and "P <= I at <s>";
-///                 kFeasibility "P >= I at <s>";
+///                 kFeasibility "P >= I at <s>"; kCheck "P > 0 at <s>";
 ///   per sample s and vertex v: "lyapunov at <s>, rate <v>" (margin 1 in
-///                 the kFeasibility form);
+///                 the kFeasibility form, 0 in the others);
 ///   (kMargin) "t <= cap".
 /// With a constant basis the P bounds are one required pair ("P >= I/kappa",
 /// "P <= I"; or "P >= I"), since P(rho_s) is the same everywhere; otherwise they,
 /// and every lyapunov LMI, are LmiRole::kSampled (a solver may generate
-/// them lazily). The names give rho and v as "rho=0.5" / "rate=(-0.9)".
+/// them lazily). The names give rho and v as "rho=0.5" / "rate=(-0.9)", or
+/// the sample's entry of options.sample_labels when given ("vertex 17").
 /// kMargin minimises -t; kFeasibility has no objective.
 /// Throws InputError (source "Lyapunov LMI") for no samples or no
 /// vertices, a size mismatch, a non-square or non-finite A(rho_s), a
@@ -116,6 +133,13 @@ struct CertifyReport;
 /// caller then goes on to the next form.
 bool SolveCoefficientForm(const LmiProblem& problem, bool margin, VariableId t, LmiSolver& solver,
                           const LmiSolveOptions& options, CertifyReport* report, LmiSolution* solution);
+
+/// The verdict on a margin-form solution of a coefficient-condition form
+/// when the check of its coefficients recomputed from the P_k is the
+/// verification: feasible when `passed`, unknown otherwise, with a summary
+/// naming the count and kind of coefficients ("Polya", "Bernstein").
+VerdictReport CoefficientCheckVerdict(bool passed, std::size_t coefficients, const std::string& kind,
+                                      const LmiSolution& solution);
 
 /// "rate=(-0.9, 2)": a rate vertex for LMI names.
 std::string RateLabel(const Eigen::VectorXd& v);

@@ -82,11 +82,76 @@ class ConstantFunction final : public MatrixFunction {
   std::vector<std::vector<double>> Breakpoints() const override {
     return std::vector<std::vector<double>>(dims_);
   }
+  MatrixFunctionPtr Rescaled(const Eigen::VectorXd& left, const Eigen::VectorXd& right) const override {
+    return std::make_shared<ConstantFunction>(left.asDiagonal() * value_ * right.asDiagonal(), dims_);
+  }
 
  private:
   Eigen::MatrixXd value_;
   std::size_t dims_;
   double norm_;
+};
+
+// --------------------------------------------------------- weighted sum
+
+// sum_i w_i M_i, linear in the weights w (a polytope's vertices weighted by
+// the simplex coordinates): evaluated as the combination it is, only over
+// the non-zero weights, so that a vertex costs one copy whatever the number
+// of vertices.
+class WeightedSumFunction final : public MatrixFunction {
+ public:
+  static MatrixFunctionPtr Make(std::vector<Eigen::MatrixXd> terms) {
+    return std::make_shared<WeightedSumFunction>(std::move(terms));
+  }
+  explicit WeightedSumFunction(std::vector<Eigen::MatrixXd> terms) : terms_(std::move(terms)) {
+    norms_.reserve(terms_.size());
+    for (const Eigen::MatrixXd& m : terms_) norms_.push_back(SpectralNorm(m));
+  }
+  Eigen::Index rows() const override { return terms_.front().rows(); }
+  Eigen::Index cols() const override { return terms_.front().cols(); }
+  std::size_t dims() const override { return terms_.size(); }
+  Eigen::MatrixXd Evaluate(const Eigen::VectorXd& w) const override {
+    CheckPoint(w, dims(), "weighted sum");
+    Eigen::MatrixXd value = Eigen::MatrixXd::Zero(rows(), cols());
+    for (std::size_t i = 0; i < terms_.size(); ++i) {
+      const double wi = w(static_cast<Eigen::Index>(i));
+      if (wi == 1.0) {
+        value += terms_[i];
+      } else if (wi != 0.0) {
+        value += wi * terms_[i];
+      }
+    }
+    return value;
+  }
+  Eigen::MatrixXd Derivative(const Eigen::VectorXd& w, std::size_t i) const override {
+    CheckPoint(w, dims(), "weighted sum");
+    CheckIndex(i, dims());
+    return terms_[i];
+  }
+  CellBound Bound(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const override {
+    CheckCell(lo, hi, dims(), {});
+    CellBound b;
+    b.slope = norms_;
+    b.curvature.assign(dims() * dims(), 0.0);
+    for (std::size_t i = 0; i < terms_.size(); ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      b.value += std::max(std::abs(lo(ii)), std::abs(hi(ii))) * norms_[i];
+    }
+    return b;
+  }
+  std::vector<std::vector<double>> Breakpoints() const override {
+    return std::vector<std::vector<double>>(dims());
+  }
+  MatrixFunctionPtr Rescaled(const Eigen::VectorXd& left, const Eigen::VectorXd& right) const override {
+    std::vector<Eigen::MatrixXd> terms;
+    terms.reserve(terms_.size());
+    for (const Eigen::MatrixXd& m : terms_) terms.push_back(left.asDiagonal() * m * right.asDiagonal());
+    return std::make_shared<WeightedSumFunction>(std::move(terms));
+  }
+
+ private:
+  std::vector<Eigen::MatrixXd> terms_;
+  std::vector<double> norms_;
 };
 
 // -------------------------------------------------------------- polynomial
@@ -177,6 +242,11 @@ class PolynomialFunction final : public MatrixFunction {
 
   std::vector<std::vector<double>> Breakpoints() const override {
     return std::vector<std::vector<double>>(dims());
+  }
+  MatrixFunctionPtr Rescaled(const Eigen::VectorXd& left, const Eigen::VectorXd& right) const override {
+    PolynomialTerms terms = terms_;
+    for (PolynomialTerm& t : terms) t.coefficient = left.asDiagonal() * t.coefficient * right.asDiagonal();
+    return std::make_shared<PolynomialFunction>(std::move(terms), offset_, scale_);
   }
 
  private:
@@ -276,6 +346,12 @@ class GriddedFunction final : public MatrixFunction {
   }
 
   std::vector<std::vector<double>> Breakpoints() const override { return breakpoints_; }
+  MatrixFunctionPtr Rescaled(const Eigen::VectorXd& left, const Eigen::VectorXd& right) const override {
+    std::vector<Eigen::MatrixXd> values;
+    values.reserve(matrix_.matrices().size());
+    for (const Eigen::MatrixXd& v : matrix_.matrices()) values.push_back(left.asDiagonal() * v * right.asDiagonal());
+    return std::make_shared<GriddedFunction>(ParameterMatrix::Gridded(matrix_.grid(), std::move(values)));
+  }
 
  private:
   // Derivative along i of the piece containing `piece` (from above at a grid
@@ -371,6 +447,11 @@ class SumFunction final : public MatrixFunction {
   std::vector<std::vector<double>> Breakpoints() const override {
     return MergedBreakpoints({a_, b_}, dims());
   }
+  MatrixFunctionPtr Rescaled(const Eigen::VectorXd& left, const Eigen::VectorXd& right) const override {
+    MatrixFunctionPtr a = a_->Rescaled(left, right), b = b_->Rescaled(left, right);
+    if (!a || !b) return nullptr;
+    return std::make_shared<SumFunction>(std::move(a), std::move(b));
+  }
 
  private:
   MatrixFunctionPtr a_, b_;
@@ -413,6 +494,12 @@ class ProductFunction final : public MatrixFunction {
   std::vector<std::vector<double>> Breakpoints() const override {
     return MergedBreakpoints({a_, b_}, dims());
   }
+  MatrixFunctionPtr Rescaled(const Eigen::VectorXd& left, const Eigen::VectorXd& right) const override {
+    const Eigen::VectorXd inner = Eigen::VectorXd::Ones(a_->cols());
+    MatrixFunctionPtr a = a_->Rescaled(left, inner), b = b_->Rescaled(inner, right);
+    if (!a || !b) return nullptr;
+    return std::make_shared<ProductFunction>(std::move(a), std::move(b));
+  }
 
  private:
   MatrixFunctionPtr a_, b_;
@@ -438,6 +525,11 @@ class ScaledFunction final : public MatrixFunction {
     return x;
   }
   std::vector<std::vector<double>> Breakpoints() const override { return a_->Breakpoints(); }
+  MatrixFunctionPtr Rescaled(const Eigen::VectorXd& left, const Eigen::VectorXd& right) const override {
+    MatrixFunctionPtr a = a_->Rescaled(left, right);
+    if (!a) return nullptr;
+    return std::make_shared<ScaledFunction>(s_, std::move(a));
+  }
 
  private:
   double s_;
@@ -460,6 +552,11 @@ class TransposedFunction final : public MatrixFunction {
     return a_->Bound(lo, hi);
   }
   std::vector<std::vector<double>> Breakpoints() const override { return a_->Breakpoints(); }
+  MatrixFunctionPtr Rescaled(const Eigen::VectorXd& left, const Eigen::VectorXd& right) const override {
+    MatrixFunctionPtr a = a_->Rescaled(right, left);
+    if (!a) return nullptr;
+    return std::make_shared<TransposedFunction>(std::move(a));
+  }
 
  private:
   MatrixFunctionPtr a_;
@@ -507,6 +604,23 @@ class BlockFunction final : public MatrixFunction {
     std::vector<MatrixFunctionPtr> all;
     for (const auto& row : blocks_) all.insert(all.end(), row.begin(), row.end());
     return MergedBreakpoints(all, dims());
+  }
+  MatrixFunctionPtr Rescaled(const Eigen::VectorXd& left, const Eigen::VectorXd& right) const override {
+    std::vector<std::vector<MatrixFunctionPtr>> blocks;
+    Eigen::Index r = 0;
+    for (const auto& row : blocks_) {
+      std::vector<MatrixFunctionPtr> scaled;
+      Eigen::Index c = 0;
+      for (const auto& f : row) {
+        MatrixFunctionPtr g = f->Rescaled(left.segment(r, f->rows()), right.segment(c, f->cols()));
+        if (!g) return nullptr;
+        scaled.push_back(std::move(g));
+        c += f->cols();
+      }
+      blocks.push_back(std::move(scaled));
+      r += row.front()->rows();
+    }
+    return std::make_shared<BlockFunction>(std::move(blocks));
   }
 
  private:
@@ -556,6 +670,11 @@ class CachedFunction final : public MatrixFunction {
     return bound_;
   }
   std::vector<std::vector<double>> Breakpoints() const override { return f_->Breakpoints(); }
+  MatrixFunctionPtr Rescaled(const Eigen::VectorXd& left, const Eigen::VectorXd& right) const override {
+    MatrixFunctionPtr g = f_->Rescaled(left, right);
+    if (!g) return nullptr;
+    return std::make_shared<CachedFunction>(std::move(g));
+  }
 
  private:
   MatrixFunctionPtr f_;
@@ -638,14 +757,18 @@ MatrixFunctionPtr WeightFunction(const ParameterMatrix& matrix, std::size_t n_ve
     throw std::invalid_argument("WeightFunction: expected a constant or a polytope of " +
                                 std::to_string(n_vertices) + " vertices");
   }
-  PolynomialTerms terms;
-  for (std::size_t i = 0; i < n_vertices; ++i) {
-    std::vector<int> e(n_vertices, 0);
-    e[i] = 1;
-    terms.push_back({e, matrix.matrices()[i]});
+  return WeightedSumFunction::Make(matrix.matrices());
+}
+
+MatrixFunctionPtr WeightedSum(std::vector<Eigen::MatrixXd> terms) {
+  if (terms.empty()) throw std::invalid_argument("WeightedSum: no terms");
+  for (const Eigen::MatrixXd& m : terms) {
+    if (m.rows() != terms.front().rows() || m.cols() != terms.front().cols()) {
+      throw std::invalid_argument("WeightedSum: terms of different sizes");
+    }
+    if (!m.allFinite()) ThrowInputError(kSource, "weighted sum", "non-finite entry");
   }
-  const auto dims = static_cast<Eigen::Index>(n_vertices);
-  return MakePolynomialFunction(std::move(terms), Eigen::VectorXd::Zero(dims), Eigen::VectorXd::Ones(dims));
+  return WeightedSumFunction::Make(std::move(terms));
 }
 
 MatrixFunctionPtr Sum(MatrixFunctionPtr a, MatrixFunctionPtr b) {
@@ -701,6 +824,15 @@ MatrixFunctionPtr Block(std::vector<std::vector<MatrixFunctionPtr>> blocks) {
 MatrixFunctionPtr Cached(MatrixFunctionPtr f) {
   CheckNotNull(f, "Cached");
   return std::make_shared<CachedFunction>(std::move(f));
+}
+
+MatrixFunctionPtr RescaledFunction(const MatrixFunction& f, const Eigen::VectorXd& left,
+                                   const Eigen::VectorXd& right) {
+  if (left.size() != f.rows() || right.size() != f.cols()) {
+    throw std::invalid_argument("RescaledFunction: scale vectors do not fit the function");
+  }
+  if (!left.allFinite() || !right.allFinite()) throw std::invalid_argument("RescaledFunction: non-finite scale");
+  return f.Rescaled(left, right);
 }
 
 MatrixFunctionPtr Borrowed(const MatrixFunction& f) {

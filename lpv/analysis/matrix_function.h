@@ -66,6 +66,17 @@ class MatrixFunction {
   /// Per axis (dims() lists), the increasing points where the function may
   /// fail to be smooth; empty lists for a smooth function.
   virtual std::vector<std::vector<double>> Breakpoints() const = 0;
+  /// diag(left) F diag(right) as a function of the same kind, whose bounds
+  /// are those of the rescaled data (not of F times the scales), or null
+  /// when this function cannot be rescaled that way (a function that
+  /// supplies its own values). Called through RescaledFunction, which
+  /// checks the sizes.
+  virtual std::shared_ptr<const MatrixFunction> Rescaled(const Eigen::VectorXd& left,
+                                                         const Eigen::VectorXd& right) const {
+    (void)left;
+    (void)right;
+    return nullptr;
+  }
 };
 
 using MatrixFunctionPtr = std::shared_ptr<const MatrixFunction>;
@@ -97,10 +108,16 @@ MatrixFunctionPtr MakePolynomialFunction(PolynomialTerms terms, Eigen::VectorXd 
 MatrixFunctionPtr MakeFunction(const ParameterMatrix& matrix, std::size_t dims);
 
 /// A polytopic ParameterMatrix as the linear function sum_i alpha_i M_i of
-/// the simplex weights (n_vertices parameters, each in [0, 1]); a constant
-/// matrix as a constant over n_vertices parameters. std::invalid_argument for
-/// another form or a vertex count that differs.
+/// the simplex weights (n_vertices parameters, each in [0, 1]), evaluated
+/// over the non-zero weights only (a vertex costs one copy, however many
+/// vertices there are); a constant matrix as a constant over n_vertices
+/// parameters. std::invalid_argument for another form or a vertex count that
+/// differs.
 MatrixFunctionPtr WeightFunction(const ParameterMatrix& matrix, std::size_t n_vertices);
+/// sum_i w_i M_i over terms.size() weights (terms of one size, finite;
+/// std::invalid_argument / InputError otherwise). Bounds: sum_i max(|lo_i|,
+/// |hi_i|) ||M_i||_2, slopes ||M_i||_2, no curvature.
+MatrixFunctionPtr WeightedSum(std::vector<Eigen::MatrixXd> terms);
 
 /// a + b (same sizes and dims; std::invalid_argument otherwise).
 MatrixFunctionPtr Sum(MatrixFunctionPtr a, MatrixFunctionPtr b);
@@ -117,6 +134,13 @@ MatrixFunctionPtr Transposed(MatrixFunctionPtr a);
 /// Bounds: ||[F_ij]||_2 <= sqrt(sum_ij ||F_ij||_2^2), and the same for each
 /// derivative.
 MatrixFunctionPtr Block(std::vector<std::vector<MatrixFunctionPtr>> blocks);
+/// diag(left) f(rho) diag(right) (left: f.rows() entries, right: f.cols();
+/// finite; std::invalid_argument otherwise), built from the rescaled data of
+/// every constant, polynomial and gridded leaf so that its cell bounds are as
+/// tight as f's; exact when the scales are powers of two. Null when a part
+/// of f cannot be rescaled (MatrixFunction::Rescaled).
+MatrixFunctionPtr RescaledFunction(const MatrixFunction& f, const Eigen::VectorXd& left,
+                                   const Eigen::VectorXd& right);
 /// A non-owning handle to `f` for building compositions inside a scope
 /// where `f` outlives them.
 MatrixFunctionPtr Borrowed(const MatrixFunction& f);

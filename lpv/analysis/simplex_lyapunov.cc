@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lpv/analysis/certify_scaling.h"
 #include "lpv/analysis/frozen_analysis.h"
 #include "lpv/analysis/lyapunov_lmi.h"
 #include "lpv/analysis/simplex_polynomial.h"
@@ -165,34 +166,22 @@ PolyaCheck CheckPolyaCertificate(const std::vector<Eigen::MatrixXd>& vertices, i
   return check;
 }
 
-CertifyReport CertifyPolytope(const LpvModel& model, LmiSolver& solver, const CertifyOptions& options) {
-  options.Check();
-  const std::string source = "LPV model '" + model.name() + "'";
-  if (model.scheduling() != LpvModel::Scheduling::kSimplex) {
-    ThrowInputError(source, "A", "CertifyPolytope needs a polytopic model");
-  }
-  if (options.lyapunov.kind == LyapunovClass::Kind::kBasis) {
-    ThrowInputError(source, "lyapunov",
-                    "basis functions are for box parameter sets; on a polytope use poly:G (homogeneous in the weights)",
-                    options.lyapunov.ToString());
-  }
+namespace {
+
+// CertifyPolytope on the scaled vertices, nu the scaled bound on the
+// weights' rates and options with the scaled decay rate.
+CertifyReport CertifyPolytopeScaled(const std::vector<Eigen::MatrixXd>& A, double nu, LmiSolver& solver,
+                                    const CertifyOptions& options) {
   const int g = options.lyapunov.degree;
-  const RateBound rate = model.simplex_rate();
-  if (g >= 1 && !rate.bounded()) {
-    ThrowInputError(source, "simplex_rate",
-                    "a parameter-dependent P on a polytope needs a bound on the weights' rates "
-                    "(simplex_rate; 0 for time-invariant weights), or use the constant class",
-                    "unbounded");
-  }
-  const std::vector<Eigen::MatrixXd>& A = model.a().matrices();
   const std::size_t nv = A.size();
   const int n = static_cast<int>(A[0].rows());
-  const double nu = g >= 1 ? std::max(std::abs(rate.lower()), std::abs(rate.upper())) : 0.0;
   const std::vector<Exponent> exponents = HomogeneousExponents(nv, g);
   const std::vector<Eigen::VectorXd> rates = SimplexRateVertices(nv, nu);
 
   CertifyReport report;
   report.lyapunov = options.lyapunov;
+  report.method = options.lyapunov.ToString() + " homogeneous P on the simplex, Polya order " +
+                  std::to_string(options.polya_order);
   report.frozen = AnalyseFrozenPolytope(A, options.frozen);
   report.basis = HomogeneousBasis(nv, g);
   report.rate_vertices = rates;
@@ -231,21 +220,19 @@ CertifyReport CertifyPolytope(const LpvModel& model, LmiSolver& solver, const Ce
     if (margin) AddMarginObjective(problem, t, 2.0 * largest_a + 2.0 * options.decay_rate + 1.0 + 2.0 * nu * g);
     LmiSolution solution;
     if (!SolveCoefficientForm(problem, margin, t, solver, options.solve, &report, &solution)) continue;
-    if (margin) {
-      // Pulled inside its coefficient bounds (CSDP returns the active
-      // P coefficient <= I violated by ~1e-8): the identity is
-      // sum_k Multinomial(e_k) alpha^{e_k} I on the simplex.
-      std::vector<double> identity;
-      for (const Exponent& e : exponents) identity.push_back(Multinomial(e));
-      PullInsideUnitBounds(problem, vars, {}, options.condition_bound, &solution.x, identity);
-      solution.x(problem.variable(t).offset) = 0.5 * report.lmi_margin;
+    if (!margin) {
+      report.lmi_verdict = Verify(problem, solution, options.verdict);
+      if (report.lmi_verdict.verdict != Verdict::kFeasible) continue;
     }
-    report.lmi_verdict = Verify(problem, solution, options.verdict);
-    if (report.lmi_verdict.verdict != Verdict::kFeasible) continue;
     std::vector<Eigen::MatrixXd> values;
     for (VariableId v : vars) values.push_back(problem.VariableValue(v, solution.x));
-    // The independent check: coefficients recomputed from the P_k.
+    // The verification, independent of the solver: the coefficients
+    // recomputed from the P_k, each positive definite above its rounding
+    // allowance (what stability needs; the margin form's normalisation of
+    // the coefficients, which a solver meets only to its tolerance, is not
+    // part of it).
     const PolyaCheck check = CheckPolyaCertificate(A, g, values, options.polya_order, options.decay_rate, rates);
+    if (margin) report.lmi_verdict = CoefficientCheckVerdict(check.passed, check.coefficients, "Polya", solution);
     if (!check.passed) continue;
     report.verdict = Verdict::kFeasible;
     report.guarantee = CertificateGuarantee::kWholeSetPolya;
@@ -256,19 +243,40 @@ CertifyReport CertifyPolytope(const LpvModel& model, LmiSolver& solver, const Ce
     break;
   }
   report.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (report.verdict == Verdict::kFeasible) {
-    report.certified_decay_rate = options.decay_rate + report.margin / (2.0 * report.p_max);
+  if (report.verdict != Verdict::kFeasible) {
+    report.note = "the relaxation gives no certificate (it is sufficient only; a higher degree or Polya order may)";
   }
-  std::ostringstream s;
-  s << VerdictName(report.verdict) << " (" << options.lyapunov.ToString() << " homogeneous P on the simplex, Polya order "
-    << options.polya_order << ", " << CertificateGuaranteeName(report.guarantee) << ")";
-  if (report.verdict == Verdict::kFeasible) {
-    s << ": margin " << FormatNumber(report.margin);
-  } else {
-    s << ": the relaxation gives no certificate (it is sufficient only; a higher degree or Polya order may)";
+  return report;
+}
+
+}  // namespace
+
+CertifyReport CertifyPolytope(const LpvModel& model, LmiSolver& solver, const CertifyOptions& options) {
+  options.Check();
+  const std::string source = "LPV model '" + model.name() + "'";
+  if (model.scheduling() != LpvModel::Scheduling::kSimplex) {
+    ThrowInputError(source, "A", "CertifyPolytope needs a polytopic model");
   }
-  s << "; frozen " << (report.frozen.stable ? "stable" : "unstable");
-  report.summary = s.str();
+  if (options.lyapunov.kind == LyapunovClass::Kind::kBasis) {
+    ThrowInputError(source, "lyapunov",
+                    "basis functions are for box parameter sets; on a polytope use poly:G (homogeneous in the weights)",
+                    options.lyapunov.ToString());
+  }
+  const int g = options.lyapunov.degree;
+  const RateBound rate = model.simplex_rate();
+  if (g >= 1 && !rate.bounded()) {
+    ThrowInputError(source, "simplex_rate",
+                    "a parameter-dependent P on a polytope needs a bound on the weights' rates "
+                    "(simplex_rate; 0 for time-invariant weights), or use the constant class",
+                    "unbounded");
+  }
+  // The scale-free form (problem_scaling.h).
+  const ProblemScaling scaling = ComputeProblemScaling(model.a().matrices());
+  std::vector<Eigen::MatrixXd> A;
+  for (const Eigen::MatrixXd& v : model.a().matrices()) A.push_back(scaling.ScaleState(v));
+  const double nu = g >= 1 ? std::max(std::abs(rate.lower()), std::abs(rate.upper())) / scaling.time_scale : 0.0;
+  CertifyReport report = CertifyPolytopeScaled(A, nu, solver, ScaledCertifyOptions(options, scaling));
+  FinishCertifyReport(scaling, options, &report);
   return report;
 }
 

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "lpv/lmi/definiteness.h"
+
 namespace lpv {
 
 struct SmallestEigenvalue {
@@ -17,6 +19,8 @@ struct SmallestEigenvalue {
 
 /// For a square, finite M (n >= 1).
 SmallestEigenvalue SmallestSymmetricEigenvalue(const Eigen::MatrixXd& m);
+
+
 
 }  // namespace lpv
 

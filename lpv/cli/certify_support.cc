@@ -68,16 +68,28 @@ std::unique_ptr<LmiSolver> MakeNamedSolver(const std::string& name) {
 
 void PrintCertifyReport(std::ostream& out, const std::string& name, const CertifyReport& report,
                         double decay) {
-  out << "certify '" << name << "': " << VerdictName(report.verdict) << "\n";
+  out << "certify '" << name << "': " << VerdictName(report.verdict) << (report.marginal ? " (marginal)" : "")
+      << "\n";
   out << "  Lyapunov class " << report.lyapunov.ToString() << " (" << report.basis.size()
       << " matrix term" << (report.basis.size() == 1 ? "" : "s") << "), decay rate " << decay
       << " 1/s, " << report.rate_vertices.size()
       << (report.rate_vertices.size() == 1 ? " rate vertex" : " rate vertices") << "\n";
-  out << "  guarantee: " << CertificateGuaranteeName(report.guarantee) << "\n";
+  out << "  guarantee: " << CertificateGuaranteeName(report.guarantee) << " (" << report.method << ")\n";
+  const bool balanced = !(report.scaling.state_scale.array() == 1.0).all();
   if (report.verdict == Verdict::kFeasible) {
-    out << "  margin " << Fixed(report.margin, 6) << " (lambda_min of -(A'P + PA + 2aP + dP/dt), "
-        << Fixed(report.p_min, 4) << " I <= P <= " << Fixed(report.p_max, 4) << " I)\n";
-    out << "  certified decay rate of |x|: " << Fixed(report.certified_decay_rate, 6) << " 1/s\n";
+    out << "  certified decay rate of |x|: " << Fixed(report.certified_decay_rate, 6) << " 1/s (scale-free "
+        << Fixed(report.scale_free_margin, 6) << ": per unit of A's rate " << Fixed(report.scaling.reference_rate, 6)
+        << " 1/s)\n";
+    out << "  margin " << Fixed(report.margin, 6) << " 1/s (lambda_min of -(A'P + PA + 2aP + dP/dt), "
+        << Fixed(report.p_min, 4) << " I <= P <= " << Fixed(report.p_max, 4) << " I"
+        << (balanced ? ", in the balanced states z = D^-1 x" : "") << "), condition ratio "
+        << Fixed(report.condition_ratio, 4) << "\n";
+  }
+  if (!report.note.empty()) out << "  " << (report.marginal ? "marginal: " : "note: ") << report.note << "\n";
+  if (report.marginal && report.note.empty()) {
+    out << "  marginal: a P passed the whole-set check (decay rate " << Fixed(report.marginal_decay_rate, 6)
+        << " 1/s), but its condition ratio " << Fixed(report.condition_ratio, 4) << " is above the resolution "
+        << Fixed(kStabilityResolution, 4) << " of the infeasibility certificates\n";
   }
   out << "  LMI: ";
   if (report.bernstein_coefficients > 0 && report.verdict != Verdict::kInfeasible) {

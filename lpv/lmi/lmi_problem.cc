@@ -401,6 +401,31 @@ Eigen::MatrixXd LmiProblem::Evaluate(const LmiExpression& F, const Eigen::Vector
   return value;
 }
 
+LmiProblem::EvaluationBound LmiProblem::EvaluateBound(const LmiExpression& F, const Eigen::VectorXd& x) const {
+  CheckExpression("EvaluateBound", F);
+  if (x.size() != num_scalars_) {
+    ThrowInputError(
+        kSource, "EvaluateBound: x", "must have num_scalars() entries",
+        std::to_string(x.size()) + " entries, " + std::to_string(num_scalars_) + " scalars");
+  }
+  EvaluationBound bound;
+  bound.magnitude = F.constant().cwiseAbs();
+  Eigen::Index longest = 0;
+  for (const MatrixTerm& t : F.matrix_terms()) {
+    const Eigen::MatrixXd X = VariableValue(VariableId{t.variable}, x).cwiseAbs();
+    const Eigen::MatrixXd product = t.transposed ? Eigen::MatrixXd(t.left.cwiseAbs() * X.transpose() * t.right.cwiseAbs())
+                                                 : Eigen::MatrixXd(t.left.cwiseAbs() * X * t.right.cwiseAbs());
+    bound.magnitude.block(t.row, t.col, product.rows(), product.cols()) += product;
+    longest = std::max(longest, t.left.cols() + t.right.rows());
+  }
+  for (const ScaledTerm& t : F.scaled_terms()) {
+    const double s = std::abs(x[variables_[t.variable].offset]);
+    bound.magnitude.block(t.row, t.col, t.matrix.rows(), t.matrix.cols()) += s * t.matrix.cwiseAbs();
+  }
+  bound.chain = static_cast<int>(longest + static_cast<Eigen::Index>(F.matrix_terms().size() + F.scaled_terms().size())) + 1;
+  return bound;
+}
+
 LinearEqualities LmiProblem::EqualityRows() const {
   using Triplet = Eigen::Triplet<double>;
   std::vector<Triplet> triplets;

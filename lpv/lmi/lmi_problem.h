@@ -144,6 +144,18 @@ class LmiProblem {
   /// independently of Coefficients(). InputError for a wrong size of x or an
   /// expression of another problem.
   Eigen::MatrixXd Evaluate(const LmiExpression& F, const Eigen::VectorXd& x) const;
+  /// A bound on the rounding error of Evaluate(F, x): every entry of the
+  /// computed F differs from the exact F(x) by at most
+  /// gamma(chain) * magnitude (entrywise), with gamma(k) = k eps / (1 - k eps)
+  /// (Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed.,
+  /// sections 3.1 and 3.5): magnitude = |C| + sum_t |L_t| |X_t| |R_t| + sum_s
+  /// |t_s| |M_s| and chain = the number of terms plus the longest inner
+  /// dimension of a product L X R, plus 1. Same errors as Evaluate.
+  struct EvaluationBound {
+    Eigen::MatrixXd magnitude;
+    int chain = 0;
+  };
+  EvaluationBound EvaluateBound(const LmiExpression& F, const Eigen::VectorXd& x) const;
   /// The scalar equations of all equality constraints (see LinearEqualities).
   LinearEqualities EqualityRows() const;
   /// Human-readable name of scalar k of x: "t", "P(0,1)" (for messages).

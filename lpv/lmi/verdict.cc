@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "lpv/core/error.h"
+#include "lpv/lmi/definiteness.h"
 
 namespace lpv {
 namespace {
@@ -81,6 +82,7 @@ LmiFeasibility CheckOneLmi(const LmiProblem& problem, const LmiConstraint& lmi,
   if (item.size == 0) {
     // A 0 x 0 inequality constrains nothing.
     item.slack = kInf;
+    item.scaled_slack = kInf;
     item.cholesky_ok = true;
     item.passed = true;
     return item;
@@ -88,6 +90,7 @@ LmiFeasibility CheckOneLmi(const LmiProblem& problem, const LmiConstraint& lmi,
   Eigen::MatrixXd F = problem.Evaluate(lmi.F, x);
   if (!F.allFinite()) {
     item.slack = -kInf;
+    item.scaled_slack = -kInf;
     item.rounding_allowance = kInf;
     return item;
   }
@@ -95,32 +98,58 @@ LmiFeasibility CheckOneLmi(const LmiProblem& problem, const LmiConstraint& lmi,
   const Eigen::Index n = F.rows();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd S = F - lmi.margin * I;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S, Eigen::EigenvaluesOnly);
-  if (eig.info() != Eigen::Success) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> plain(S, Eigen::EigenvaluesOnly);
+  if (plain.info() != Eigen::Success) {
     item.slack = -kInf;
+    item.scaled_slack = -kInf;
+    item.rounding_allowance = kInf;
+    return item;
+  }
+  item.slack = plain.eigenvalues()(0);  // lambda_min(F - m I), for reports
+  // A positive definite S has a positive diagonal.
+  const double smallest_diagonal = S.diagonal().minCoeff();
+  if (!(smallest_diagonal > 0.0)) {
+    item.scaled_slack = smallest_diagonal;
+    item.rounding_allowance = 0.0;
+    return item;
+  }
+  // Rounding: each computed entry of F is within gamma(chain) |F|_mag of the
+  // exact one (LmiProblem::EvaluateBound); the symmetrisation and the
+  // subtraction of m I add one rounding each (two more in the chain, and m
+  // on the diagonal of the magnitude).
+  LmiProblem::EvaluationBound bound = problem.EvaluateBound(lmi.F, x);
+  Eigen::MatrixXd magnitude = 0.5 * (bound.magnitude + bound.magnitude.transpose());
+  magnitude.diagonal().array() += lmi.margin;
+  const double gamma = RoundingGamma(bound.chain + 2);
+  // Jacobi scaling H = Delta S Delta with Delta = diag(~ S_ii^-1/2), powers of
+  // two: S > 0 iff H > 0, H is computed exactly, and its unit-size diagonal
+  // makes the test independent of the units of the rows (a slow and a fast
+  // mode, states in different units). The exact H differs from the computed
+  // one by at most gamma Delta |F|_mag Delta entrywise, whose spectral norm is
+  // below its Frobenius norm; a backward-stable symmetric eigensolver returns
+  // the eigenvalues of H + E with ||E||_2 of the order of n eps ||H||
+  // (10 n eps ||H|| with a safety factor of 10). The scaled smallest
+  // eigenvalue must exceed both.
+  Eigen::VectorXd delta(n);
+  for (Eigen::Index i = 0; i < n; ++i) delta(i) = InverseSqrtPowerOfTwo(S(i, i));
+  const Eigen::MatrixXd H = delta.asDiagonal() * S * delta.asDiagonal();
+  const double data_error = gamma * (delta.asDiagonal() * magnitude * delta.asDiagonal()).norm();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H, Eigen::EigenvaluesOnly);
+  if (eig.info() != Eigen::Success) {
+    item.scaled_slack = -kInf;
     item.rounding_allowance = kInf;
     return item;
   }
   const double lambda_min = eig.eigenvalues()(0);
-  const double lambda_max = eig.eigenvalues()(n - 1);
-  // ||F||_2 from the spectrum of S = F - m I.
-  const double norm_F =
-      std::max(std::fabs(lambda_min + lmi.margin), std::fabs(lambda_max + lmi.margin));
-  // Rounding allowance: a backward-stable symmetric eigensolver returns the
-  // exact eigenvalues of S + E with ||E||_2 of the order of size * eps *
-  // ||S||; forming S from F adds eps * max(||F||, margin) ~ eps ||F|| when the
-  // margin is below ||F||. delta = 10 * size * eps * max(1, ||F||_2) bounds
-  // these with a safety factor of 10 (max(1, .) keeps the allowance absolute
-  // for matrices of norm below 1). A computed lambda_min within delta of 0 does
-  // not decide the sign of the true one, so it does not pass.
+  const double norm_H = std::max(std::fabs(lambda_min), std::fabs(eig.eigenvalues()(n - 1)));
+  item.scaled_slack = lambda_min;
   item.rounding_allowance =
-      kEigenvalueAllowanceFactor * static_cast<double>(n) * kEps * std::max(1.0, norm_F);
-  item.slack = lambda_min;
-  // Second, independent test: S - delta I must have a Cholesky factor (a
+      kEigenvalueAllowanceFactor * static_cast<double>(n) * kEps * norm_H + data_error;
+  // Second, independent test: H - delta I must have a Cholesky factor (a
   // positive pivot at every step); it must agree with the eigenvalue test.
-  Eigen::LLT<Eigen::MatrixXd> llt(S - item.rounding_allowance * I);
+  Eigen::LLT<Eigen::MatrixXd> llt(H - item.rounding_allowance * I);
   item.cholesky_ok = llt.info() == Eigen::Success;
-  item.passed = item.slack > item.rounding_allowance && item.cholesky_ok;
+  item.passed = item.scaled_slack > item.rounding_allowance && item.cholesky_ok;
   return item;
 }
 
@@ -203,10 +232,10 @@ FeasibilityCheck CheckFeasible(const LmiProblem& problem, const Eigen::VectorXd&
     }
     const LmiFeasibility& f = result.lmis[static_cast<std::size_t>(shown)];
     std::string text = "lmi '" + f.name + "' slack " + Short(f.slack);
-    if (f.slack > f.rounding_allowance && !f.cholesky_ok) {
+    if (f.scaled_slack > f.rounding_allowance && !f.cholesky_ok) {
       text += " but its Cholesky factorisation failed";
     } else {
-      text += " <= rounding allowance " + Short(f.rounding_allowance);
+      text += " (scaled " + Short(f.scaled_slack) + ") <= rounding allowance " + Short(f.rounding_allowance);
     }
     text += " (" + std::to_string(failed_lmis) + " of " + std::to_string(result.lmis.size()) +
             " LMIs fail)";

@@ -40,14 +40,15 @@ enum class Verdict { kFeasible, kInfeasible, kUnknown };
 const char* VerdictName(Verdict verdict);
 
 /// Tolerances of the checks. The rounding allowances of the eigenvalue and
-/// certificate checks are fixed multiples of the machine epsilon (see
-/// CheckFeasible and CheckInfeasibilityCertificate); the options below are
-/// the product-level choices.
+/// certificate checks are bounds of the rounding errors (see CheckFeasible
+/// and CheckInfeasibilityCertificate); the options below are the
+/// product-level choices.
 struct VerdictOptions {
   /// An infeasibility certificate passes only when it excludes every x with
   /// ||x||_2 < min_certified_radius (in the units of the decision scalars).
   /// Must be > 0 (may be +inf: then only certificates with r = 0 exactly
-  /// pass); InputError otherwise.
+  /// pass); InputError otherwise. Stability certification uses 1e10 (its
+  /// resolution, lpv/analysis/certify.h: StabilityVerdictOptions).
   double min_certified_radius = 1e6;
   /// The equalities A x + b = 0 pass when
   /// max|A x + b| <= equality_tolerance * max(1, |b|_inf, |A|_inf |x|_inf)
@@ -59,15 +60,21 @@ struct VerdictOptions {
 struct LmiFeasibility {
   std::string name;  ///< the LMI's name
   int size = 0;      ///< rows of F
-  /// lambda_min(F(x)) - margin: > 0 strictly inside. -inf when F(x) has a
-  /// NaN or inf entry; +inf for a 0 x 0 LMI.
+  /// lambda_min(F(x)) - margin: > 0 strictly inside (for reports; the test
+  /// uses scaled_slack). -inf when F(x) has a NaN or inf entry; +inf for a
+  /// 0 x 0 LMI.
   double slack = 0.0;
-  /// Rounding allowance delta = 10 * size * eps * max(1, ||F(x)||_2): the
-  /// slack must exceed it.
+  /// lambda_min(Delta S Delta), S = F(x) - margin I and Delta the diagonal
+  /// powers of two nearest to S_ii^-1/2 (Jacobi scaling, exact); the
+  /// smallest diagonal entry of S when that is not positive.
+  double scaled_slack = 0.0;
+  /// Allowance delta of the scaled test: 10 n eps ||Delta S Delta||_2 (the
+  /// eigensolver) plus gamma ||Delta |F|_mag Delta||_F (the rounding of F(x)
+  /// itself, LmiProblem::EvaluateBound).
   double rounding_allowance = 0.0;
-  /// The Cholesky factorisation of F(x) - (margin + delta) I succeeded.
+  /// The Cholesky factorisation of Delta S Delta - delta I succeeded.
   bool cholesky_ok = false;
-  bool passed = false;  ///< slack > rounding_allowance and cholesky_ok
+  bool passed = false;  ///< scaled_slack > rounding_allowance and cholesky_ok
 };
 
 /// Result of CheckFeasible.
@@ -115,11 +122,14 @@ struct CertificateCheck {
 
 /// Eigenvalue check of a candidate point x (num_scalars() entries).
 ///
-/// For every LMI: F = problem.Evaluate(lmi.F, x), symmetrised, S = F - m I;
-/// it passes when lambda_min(S) > delta and the Cholesky factorisation of
-/// S - delta I succeeds, delta = 10 * size * eps * max(1, ||F||_2) (the
-/// rounding allowance of the eigenvalue computation). Points on the boundary
-/// (slack 0) do not pass: only strictly interior points do. The equalities
+/// For every LMI: F = problem.Evaluate(lmi.F, x), symmetrised, S = F - m I,
+/// H = Delta S Delta its Jacobi scaling by powers of two; it passes when S
+/// has a positive diagonal, lambda_min(H) > delta and the Cholesky
+/// factorisation of H - delta I succeeds, with delta the rounding allowance
+/// of LmiFeasibility (eigensolver and the rounding of F(x), both bounded
+/// rigorously, so that the test depends neither on the units of the data
+/// nor on an absolute threshold). Points on the boundary (slack 0) do not
+/// pass: only strictly interior points do. The equalities
 /// are checked as described at VerdictOptions::equality_tolerance.
 /// Throws InputError for a wrong size of x or invalid options; NaN/inf in x
 /// is not an error (the affected LMIs fail).

@@ -127,8 +127,13 @@ TEST(VerdictTest, LyapunovSolutionIsStrictlyFeasible) {
   EXPECT_TRUE(check.lmis[1].passed);
   EXPECT_TRUE(check.lmis[0].cholesky_ok);
   EXPECT_TRUE(check.lmis[1].cholesky_ok);
-  // delta = 10 * 2 * eps * max(1, ||F||_2), ||F(x)||_2 = 2 for "decay".
-  EXPECT_NEAR(check.lmis[0].rounding_allowance, 10 * 2 * kEps * 2.0, 1e-12 * kEps);
+  // "decay": F = 2 I exactly, Jacobi-scaled to H = I; delta = 10 * 2 * eps
+  // ||H||_2 (the eigensolver) plus gamma ||Delta |F|_mag Delta||_F (the
+  // rounding of F(x) = -(A'P + PA), here from |A'||P| + |P||A|, which exceeds
+  // |F|): at least the eigensolver's 20 eps, and of the order of 1e-14.
+  EXPECT_EQ(check.lmis[0].scaled_slack, 1.0);
+  EXPECT_GT(check.lmis[0].rounding_allowance, 10 * 2 * kEps);
+  EXPECT_LT(check.lmis[0].rounding_allowance, 1e-13);
   EXPECT_EQ(check.worst_lmi, 1);
   EXPECT_EQ(check.worst_slack, check.lmis[1].slack);
   EXPECT_TRUE(check.equalities_passed);  // no equalities: vacuous
@@ -180,9 +185,11 @@ TEST(VerdictTest, BoundaryPointDoesNotPass) {
   EXPECT_EQ(check.worst_slack, 0.0);
 }
 
-// With margin 1, delta = 10 * 2 * eps * max(1, ||P||_2) = 20 eps (||P|| ~ 1).
-// P = (1 + 8 eps) I has the exact, positive slack 8 eps < delta: inside, but
-// not by more than rounding, so it does not pass; P = (1 + 1e-12) I does.
+// With margin 1, S = P - I. P = (1 + 8 eps) I has the exact, positive slack
+// 8 eps, but the rounding of forming S is bounded by gamma (|P| + 1) ~ 2
+// gamma per diagonal entry, gamma = gamma_8 ~ 8 eps here: scaled to a unit
+// diagonal, that bound (~ 2 sqrt(2)) exceeds lambda_min(H) = 1, so it does
+// not pass; P = (1 + 1e-12) I does (the bound is then ~ 5e-3).
 TEST(VerdictTest, SlackMustExceedTheRoundingAllowance) {
   LmiProblem problem;
   const VariableId pv = problem.AddSymmetric("P", 2);
@@ -191,7 +198,7 @@ TEST(VerdictTest, SlackMustExceedTheRoundingAllowance) {
   SetSymmetric(problem, pv, (1.0 + 8.0 * kEps) * Identity2(), &x);
   FeasibilityCheck check = CheckFeasible(problem, x);
   EXPECT_EQ(check.lmis[0].slack, 8.0 * kEps);
-  EXPECT_NEAR(check.lmis[0].rounding_allowance, 20.0 * kEps, 1e-3 * kEps);
+  EXPECT_GT(check.lmis[0].rounding_allowance, check.lmis[0].scaled_slack);
   EXPECT_FALSE(check.passed);
 
   SetSymmetric(problem, pv, (1.0 + 1e-12) * Identity2(), &x);
