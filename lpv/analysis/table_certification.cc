@@ -1,5 +1,6 @@
 #include "lpv/analysis/table_certification.h"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -20,7 +21,9 @@ TableMarginReport AnalyseTableMargins(const MatrixFunction& A, const MatrixFunct
   const double inf = std::numeric_limits<double>::infinity();
   TableMarginReport report;
   report.min_gain_margin = inf;
+  report.min_upper_gain_margin = inf;
   report.min_phase_margin_deg = inf;
+  report.min_disk_margin = inf;
   auto at = [&](const Eigen::VectorXd& rho) {
     MarginPoint p;
     p.rho = rho;
@@ -28,23 +31,28 @@ TableMarginReport AnalyseTableMargins(const MatrixFunction& A, const MatrixFunct
     p.margins = InputLoopMargins(A.Evaluate(rho), Bu.Evaluate(rho), K.Evaluate(rho), sweep);
     return p;
   };
+  // Keeps the first point where a figure is smallest.
+  auto keep_smallest = [](double value, const MarginPoint& p, double* best, MarginPoint* where) {
+    if (value < *best || where->label.empty()) {
+      if (value <= *best) {
+        *best = value;
+        *where = p;
+      }
+    }
+  };
   for (const Eigen::VectorXd& rho : DenseFrozenPoints(nodes, options)) {
     MarginPoint p = at(rho);
     ++report.points;
+    bool unstable = false;
     for (const LoopMargins& m : p.margins) {
-      if (m.gain_margin < report.min_gain_margin || report.worst_gain.label.empty()) {
-        if (m.gain_margin <= report.min_gain_margin) {
-          report.min_gain_margin = m.gain_margin;
-          report.worst_gain = p;
-        }
-      }
-      if (m.phase_margin_deg < report.min_phase_margin_deg || report.worst_phase.label.empty()) {
-        if (m.phase_margin_deg <= report.min_phase_margin_deg) {
-          report.min_phase_margin_deg = m.phase_margin_deg;
-          report.worst_phase = p;
-        }
-      }
+      unstable = unstable || !m.closed_loop_stable;
+      keep_smallest(m.gain_margin, p, &report.min_gain_margin, &report.worst_gain);
+      keep_smallest(m.phase_margin_deg, p, &report.min_phase_margin_deg, &report.worst_phase);
+      keep_smallest(m.disk_margin, p, &report.min_disk_margin, &report.worst_disk);
+      report.max_lower_gain_margin = std::max(report.max_lower_gain_margin, m.lower_gain_margin);
+      report.min_upper_gain_margin = std::min(report.min_upper_gain_margin, m.upper_gain_margin);
     }
+    if (unstable) ++report.unstable_points;
   }
   FrozenAnalysisOptions just_nodes = options;
   just_nodes.subdivisions = 1;

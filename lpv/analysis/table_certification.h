@@ -24,10 +24,18 @@ struct MarginPoint {
 /// Margins at the nodes and the worst over the dense set.
 struct TableMarginReport {
   std::vector<MarginPoint> nodes;
-  MarginPoint worst_gain;   ///< smallest gain margin over channels and points
+  MarginPoint worst_gain;   ///< smallest gain margin (min(upper, 1 / lower)) over channels and points
   MarginPoint worst_phase;  ///< smallest phase margin
+  MarginPoint worst_disk;   ///< smallest disk margin
   double min_gain_margin = 0.0;
+  /// Over channels and points: the largest lower gain margin and the
+  /// smallest upper one (the gain range every frozen loop tolerates).
+  double max_lower_gain_margin = 0.0;
+  double min_upper_gain_margin = 0.0;
   double min_phase_margin_deg = 0.0;
+  double min_disk_margin = 0.0;
+  /// Points where the frozen closed loop is not stable (margins 0 there).
+  long unstable_points = 0;
   long points = 0;
 };
 

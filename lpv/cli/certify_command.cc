@@ -95,22 +95,27 @@ int RunCertify(const Args& args) {
     j["file"] = parsed.positional()[0];
     j["name"] = problem.model.name();
     if (margins) {
-      auto finite = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr); };
       j["table"] = *table_path;
-      j["loop_margins"] = {{"min_gain_margin", finite(margins->min_gain_margin)},
-                           {"worst_gain_at", margins->worst_gain.label},
-                           {"min_phase_margin_deg", finite(margins->min_phase_margin_deg)},
-                           {"worst_phase_at", margins->worst_phase.label},
-                           {"points", margins->points}};
+      j["loop_margins"] = TableMarginJson(*margins);
+      nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+      for (const MarginPoint& p : margins->nodes) {
+        nlohmann::ordered_json channels = nlohmann::ordered_json::array();
+        for (const LoopMargins& m : p.margins) channels.push_back(LoopMarginsJson(m));
+        nodes.push_back({{"at", p.label}, {"inputs", channels}});
+      }
+      j["loop_margins"]["nodes"] = nodes;
     }
     std::cout << j.dump() << "\n";
   } else {
     PrintCertifyReport(std::cout, problem.model.name() + (table_path ? " with table " + *table_path : ""), report,
                        setup.options.decay_rate);
     if (margins) {
-      std::cout << "  loop at input (" << margins->points << " frozen points): smallest gain margin "
-                << margins->min_gain_margin << ", smallest phase margin " << margins->min_phase_margin_deg
-                << " deg at " << margins->worst_phase.label << "\n";
+      std::cout << "  " << TableMarginLine(*margins) << "\n";
+      for (const MarginPoint& p : margins->nodes) {
+        for (std::size_t i = 0; i < p.margins.size(); ++i) {
+          std::cout << "    at " << p.label << ", input " << i << ": " << ChannelMarginText(p.margins[i]) << "\n";
+        }
+      }
     }
   }
   return 0;

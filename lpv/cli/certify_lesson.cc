@@ -144,15 +144,12 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
       if (i < margins.nodes.size()) {
         n["gain_margin"] = NumberOrNull(margins.nodes[i].margins[0].gain_margin);
         n["phase_margin_deg"] = NumberOrNull(margins.nodes[i].margins[0].phase_margin_deg);
+        n["margins"] = LoopMarginsJson(margins.nodes[i].margins[0]);
       }
       node_list.push_back(n);
     }
     j["node_modes"] = node_list;
-    j["loop_margins"] = {{"min_gain_margin", NumberOrNull(margins.min_gain_margin)},
-                         {"worst_gain_at", margins.worst_gain.label},
-                         {"min_phase_margin_deg", NumberOrNull(margins.min_phase_margin_deg)},
-                         {"worst_phase_at", margins.worst_phase.label},
-                         {"points", margins.points}};
+    j["loop_margins"] = TableMarginJson(margins);
     j["certificate"] = CertifyReportJson(first, setup.options.decay_rate);
     std::cout << j.dump() << "\n";
     return 0;
@@ -170,16 +167,10 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
     const FrozenPointReport& p = first.frozen.nodes[i];
     std::cout << "    node " << p.label << ": damping " << Num(p.min_damping) << ", natural frequency "
               << Num(p.modes.front().natural_frequency) << " rad/s";
-    if (i < margins.nodes.size()) {
-      std::cout << ", gain margin " << Num(margins.nodes[i].margins[0].gain_margin) << ", phase margin "
-                << Num(margins.nodes[i].margins[0].phase_margin_deg) << " deg";
-    }
+    if (i < margins.nodes.size()) std::cout << "; " << ChannelMarginText(margins.nodes[i].margins[0]);
     std::cout << "\n";
   }
-  std::cout << "  loop at input (dense set, " << margins.points << " points): smallest gain margin "
-            << Num(margins.min_gain_margin) << (margins.worst_gain.label.empty() ? "" : " at " + margins.worst_gain.label)
-            << ", smallest phase margin " << Num(margins.min_phase_margin_deg) << " deg at "
-            << margins.worst_phase.label << "\n";
+  std::cout << "  " << TableMarginLine(margins) << "\n";
   std::cout << "  Lyapunov class | at |rho'| <= " << rate << "        | guarantee                   | largest certified rate\n";
   for (const ClassResult& r : results) {
     std::ostringstream verdict;

@@ -1,5 +1,6 @@
 #include "lpv/cli/certify_support.h"
 
+#include <cmath>
 #include <cstdio>
 #include <limits>
 
@@ -64,6 +65,68 @@ std::unique_ptr<LmiSolver> MakeNamedSolver(const std::string& name) {
   if (name == "ipopt") return MakeIpoptSolver();
   if (name == "csdp") return MakeCsdpSolver();
   throw UsageError{"unknown solver '" + name + "' (ipopt or csdp)"};
+}
+
+namespace {
+
+nlohmann::ordered_json Finite(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::ordered_json LoopMarginsJson(const LoopMargins& m) {
+  return {{"closed_loop_stable", m.closed_loop_stable},
+          {"open_loop_unstable_poles", m.open_loop_unstable_poles},
+          {"gain_margin", Finite(m.gain_margin)},
+          {"lower_gain_margin", m.lower_gain_margin},
+          {"upper_gain_margin", Finite(m.upper_gain_margin)},
+          {"lower_gain_margin_db", Finite(m.lower_gain_margin_db)},
+          {"upper_gain_margin_db", Finite(m.upper_gain_margin_db)},
+          {"gain_margin_frequency", m.gain_margin_frequency},
+          {"phase_margin_deg", Finite(m.phase_margin_deg)},
+          {"phase_margin_frequency", m.phase_margin_frequency},
+          {"disk_margin", m.disk_margin},
+          {"disk_lower_gain", m.disk_lower_gain},
+          {"disk_upper_gain", Finite(m.disk_upper_gain)},
+          {"disk_phase_margin_deg", m.disk_phase_margin_deg},
+          {"disk_margin_frequency", Finite(m.disk_margin_frequency)}};
+}
+
+nlohmann::ordered_json TableMarginJson(const TableMarginReport& r) {
+  return {{"min_gain_margin", Finite(r.min_gain_margin)},
+          {"worst_gain_at", r.worst_gain.label},
+          {"max_lower_gain_margin", r.max_lower_gain_margin},
+          {"min_upper_gain_margin", Finite(r.min_upper_gain_margin)},
+          {"min_phase_margin_deg", Finite(r.min_phase_margin_deg)},
+          {"worst_phase_at", r.worst_phase.label},
+          {"min_disk_margin", Finite(r.min_disk_margin)},
+          {"worst_disk_at", r.worst_disk.label},
+          {"unstable_points", r.unstable_points},
+          {"points", r.points}};
+}
+
+std::string ChannelMarginText(const LoopMargins& m) {
+  if (!m.closed_loop_stable) return "closed loop unstable (no margins)";
+  auto db = [](double x) { return std::isfinite(x) ? Fixed(x) + " dB" : std::string(x > 0 ? "inf dB" : "-inf dB"); };
+  return "gain [" + Fixed(m.lower_gain_margin) + ", " + Fixed(m.upper_gain_margin) + "] (" + db(m.lower_gain_margin_db) +
+         ", " + db(m.upper_gain_margin_db) + "), phase " + Fixed(m.phase_margin_deg) + " deg, disk " +
+         Fixed(m.disk_margin) + " (gain [" + Fixed(m.disk_lower_gain) + ", " + Fixed(m.disk_upper_gain) +
+         "], phase +-" + Fixed(m.disk_phase_margin_deg) + " deg)";
+}
+
+std::string TableMarginLine(const TableMarginReport& r) {
+  std::string line = "loop at input (" + std::to_string(r.points) + " frozen points): ";
+  if (r.unstable_points > 0) line += std::to_string(r.unstable_points) + " with an UNSTABLE frozen loop (no margins); ";
+  auto db = [](double x) { return x > 0.0 && std::isfinite(x) ? Fixed(20.0 * std::log10(x)) + " dB" : std::string(x > 0 ? "inf dB" : "-inf dB"); };
+  line += "every loop tolerates gain factors in [" + Fixed(r.max_lower_gain_margin) + ", " +
+          Fixed(r.min_upper_gain_margin) + "] (" + db(r.max_lower_gain_margin) + ", " + db(r.min_upper_gain_margin) +
+          "); smallest gain margin " + Fixed(r.min_gain_margin) +
+          (r.worst_gain.label.empty() ? "" : " at " + r.worst_gain.label) + ", smallest phase margin " +
+          Fixed(r.min_phase_margin_deg) + " deg" + (r.worst_phase.label.empty() ? "" : " at " + r.worst_phase.label) +
+          ", smallest disk margin " + Fixed(r.min_disk_margin) +
+          (r.worst_disk.label.empty() ? "" : " at " + r.worst_disk.label);
+  return line;
 }
 
 void PrintCertifyReport(std::ostream& out, const std::string& name, const CertifyReport& report,

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "lpv/analysis/certify.h"
+#include "lpv/analysis/table_certification.h"
 #include "lpv/cli/option_parser.h"
 #include "lpv/lmi/lmi_solver.h"
 #include "lpv/synthesis/synthesis.h"
@@ -49,6 +50,24 @@ nlohmann::ordered_json RegionJson(const RegionCheck& region);
 
 /// `lpv synthesize lesson ...` (synthesize_lesson.cc), given the parsed options.
 int RunSynthesizeLesson(const ParsedOptions& parsed);
+
+/// One channel's margins as JSON: "closed_loop_stable",
+/// "open_loop_unstable_poles", "gain_margin", "lower_gain_margin",
+/// "upper_gain_margin" (factors; null for infinite), "lower_gain_margin_db",
+/// "upper_gain_margin_db", "gain_margin_frequency", "phase_margin_deg",
+/// "phase_margin_frequency", "disk_margin", "disk_lower_gain",
+/// "disk_upper_gain", "disk_phase_margin_deg", "disk_margin_frequency".
+nlohmann::ordered_json LoopMarginsJson(const LoopMargins& m);
+/// The "loop_margins" object of `lpv certify --table` and `lpv certify
+/// lesson`: the worst figures over the dense set and where.
+nlohmann::ordered_json TableMarginJson(const TableMarginReport& r);
+/// One line for people: "loop at input (N frozen points): gain may change
+/// by a factor 0.27 (-11.4 dB) to inf (inf dB) ..., smallest phase margin
+/// 89 deg at ..., smallest disk margin ... at ...".
+std::string TableMarginLine(const TableMarginReport& r);
+/// "gain [0.27, inf] (-11.4 dB, inf dB), phase 89 deg, disk 0.9 (+-48 deg)"
+/// for one channel.
+std::string ChannelMarginText(const LoopMargins& m);
 
 /// The multi-line report of `lpv certify`.
 void PrintCertifyReport(std::ostream& out, const std::string& name, const CertifyReport& report,

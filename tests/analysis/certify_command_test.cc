@@ -78,6 +78,33 @@ TEST(CertifyCommandTest, GainTableClosedLoop) {
                    ProblemPath("gridded_pitch_axis_table.json")).status, 2);
 }
 
+// The missile of the defect report (tests/data/missile): open-loop unstable
+// at aoa = 0, so the loop has a lower gain margin there (the gain may drop to
+// 0.27, -11.4 dB, before the loop destabilises), which the old sweep
+// reported as an infinite gain margin; phase margins are distances from
+// -180 degrees, in [0, 180] (it reported -169).
+TEST(CertifyCommandTest, LoopMarginsOfAnOpenLoopUnstablePlant) {
+  const std::string data = std::string(LPV_SOURCE_DIR) + "/tests/data/missile/";
+  const CliResult r = RunLpv("certify " + data + "missile.json --table " + data + "missile_affine_table.json --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(r.out)["loop_margins"];
+  EXPECT_NEAR(m["max_lower_gain_margin"].get<double>(), 0.26966, 1e-4);
+  EXPECT_TRUE(m["min_upper_gain_margin"].is_null());
+  EXPECT_EQ(m["worst_gain_at"], "aoa=0");
+  EXPECT_NEAR(m["min_phase_margin_deg"].get<double>(), 70.20, 0.01);
+  EXPECT_GT(m["min_disk_margin"].get<double>(), 0.0);
+  const nlohmann::json& at0 = m["nodes"][0]["inputs"][0];
+  EXPECT_EQ(at0["open_loop_unstable_poles"], 1);
+  EXPECT_NEAR(at0["lower_gain_margin_db"].get<double>(), -11.38, 0.01);
+  for (const auto& node : m["nodes"]) {
+    const double pm = node["inputs"][0]["phase_margin_deg"].get<double>();
+    EXPECT_GE(pm, 0.0);
+    EXPECT_LE(pm, 180.0);
+  }
+  const CliResult text = RunLpv("certify " + data + "missile.json --table " + data + "missile_affine_table.json");
+  EXPECT_NE(text.out.find("-11.38 dB"), std::string::npos) << text.out;
+}
+
 TEST(CertifyCommandTest, HumanReportNamesVerdictGuaranteeAndFrozenCheck) {
   const CliResult r = RunLpv("certify " + ProblemPath("spring.json"));
   ASSERT_EQ(r.status, 0) << r.err;
