@@ -1,7 +1,9 @@
 // Subcommands of the `lpv` program. Each takes the arguments after its name
 // and returns the process exit status (FORMATS.md): 0 when the command ran
-// (whatever the verdict), 2 for bad input or usage, 1 for internal failures.
-// Each command lives in its own <name>_command.cc.
+// (whatever the verdict), 2 for bad input or usage, 1 for internal failures,
+// 3 when a certified output that was asked for (a table under a name that
+// claims a certificate) could not be written because the result is not
+// certified. Each command lives in its own <name>_command.cc.
 #ifndef LPV_CLI_COMMANDS_H_
 #define LPV_CLI_COMMANDS_H_
 
@@ -9,6 +11,9 @@
 #include <vector>
 
 namespace lpv::cli {
+
+/// Exit status when a requested certified output is not written (see above).
+constexpr int kExitNotCertified = 3;
 
 /// Thrown by a command for a usage error (exit status 2).
 struct UsageError {

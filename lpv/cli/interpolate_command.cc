@@ -8,7 +8,7 @@
 // runtime interpolates them, with their dense frozen checks and (unless
 // --no-falsify) the falsifier's worst periodic schedule at the file's rates.
 // --table-out writes the refined table (for the runtime, and for `lpv certify
-// FILE --table OUT.json`).
+// FILE --table OUT.json`) when it is certified.
 //
 // --json prints "verdict" (the refined table's certificate), "level"
 // ("rate-bounded", "frozen" or "none"), "lmi_check", "lmi_form" ("margin",
@@ -19,7 +19,13 @@
 // {"verdict", "margin", "guarantee", "frozen_stable", "worst_abscissa",
 // "worst_point", "falsified", "growth_rate" (these two unless
 // --no-falsify), "summary"}, then "solves", "summary", "file", "table".
-// Exit status 0 whatever the verdict; 2 for bad usage or input.
+// "stability_preserving", "findings" (what was and was not shown), "table_out"
+// and "written". --table-out writes the refined table only when it is
+// stability-preserving (its loop certified over the whole set at the file's
+// rates); otherwise nothing is written and the exit status is 3.
+// Exit status 0 when the command ran (and wrote what --table-out asked
+// for); 3 when --table-out was given and no certified table could be
+// written; 2 for bad usage or input.
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -28,6 +34,7 @@
 #include "lpv/cli/certify_support.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
+#include "lpv/cli/output_path.h"
 #include "lpv/core/error.h"
 #include "lpv/model/problem_file.h"
 #include "lpv/synthesis/gain_interpolation.h"
@@ -87,11 +94,13 @@ int RunInterpolate(const Args& args) {
   const std::string file = parsed.positional()[0];
   const LpvProblem problem = LoadProblemFile(file);
   const GainTable table = GainTable::Load(*table_path);
+  const std::optional<std::string> table_out = parsed.Text("--table-out");
+  if (table_out) CheckOutputPath(*table_out, "--table-out");
   const InterpolationReport r = InterpolateTable(problem.model, table, *solver, options);
-  if (auto out = parsed.Text("--table-out")) {
-    if (!r.table) ThrowInputError(*out, "--table-out", "no table: no stability-preserving interpolation was found");
-    r.table->Save(*out);
-  }
+  // Only a refined table certified over the whole set at the stated rates is
+  // written: a table under that name is a claim.
+  const bool write = table_out && r.stability_preserving;
+  if (write) r.table->Save(*table_out);
   if (parsed.Flag("--json")) {
     nlohmann::ordered_json j;
     j["verdict"] = VerdictName(r.verdict);
@@ -106,22 +115,35 @@ int RunInterpolate(const Args& args) {
                          {"refined", r.table ? nlohmann::ordered_json(r.largest_gain_refined) : none}};
     j["plain"] = LoopJson(r.plain, r.falsified, r.plain_falsify);
     if (r.table) j["preserved"] = LoopJson(r.preserved, r.falsified, r.preserved_falsify);
+    j["stability_preserving"] = r.stability_preserving;
+    j["findings"] = r.findings;
+    j["table_out"] = table_out ? nlohmann::ordered_json(*table_out) : none;
+    j["written"] = write;
     j["solves"] = r.solves;
     j["summary"] = r.summary;
     j["file"] = file;
     j["table"] = *table_path;
     std::cout << j.dump() << "\n";
-    return 0;
+    return table_out && !write ? kExitNotCertified : 0;
   }
   std::cout << "interpolate '" << problem.model.name() << "' with table " << *table_path << ": "
             << VerdictName(r.verdict) << "\n  nodal Y: " << InterpolationLevelName(r.level) << " ("
             << r.lmi_verdict.summary << ")\n";
   PrintLoop("plain linear interpolation of K", r.plain, r.falsified, r.plain_falsify);
   if (r.table) {
-    std::cout << "  stability-preserving K = W Y^-1 at " << r.table->grid().size() << " nodes (node gains kept to "
+    std::cout << "  refined K = W Y^-1 at " << r.table->grid().size() << " nodes (node gains kept to "
               << FormatNumber(r.node_deviation) << "; largest ||K|| " << FormatNumber(r.largest_gain_refined)
               << ", given " << FormatNumber(r.largest_gain_given) << ")\n";
-    PrintLoop("stability-preserving interpolation", r.preserved, r.falsified, r.preserved_falsify);
+    PrintLoop(r.stability_preserving ? "stability-preserving interpolation" : "refined table (NOT certified)",
+              r.preserved, r.falsified, r.preserved_falsify);
+  }
+  std::cout << "  shown and not shown:\n";
+  for (const std::string& f : r.findings) std::cout << "    - " << f << "\n";
+  if (write) std::cout << "  wrote the stability-preserving table to " << *table_out << "\n";
+  if (table_out && !write) {
+    std::cerr << "lpv interpolate: " << *table_out
+              << " not written: the refined table is not certified over the whole set at the stated rates\n";
+    return kExitNotCertified;
   }
   return 0;
 }

@@ -137,6 +137,68 @@ void InterpolationOptions::Check() const {
   if (falsify) falsifier.Check();
 }
 
+namespace {
+
+std::string RatesText(const ParameterSet& parameters) {
+  std::string text;
+  for (const Parameter& p : parameters.parameters()) {
+    text += (text.empty() ? "" : ", ") + p.name() + "' " + p.rate().ToString();
+  }
+  return text;
+}
+
+// The sentences of InterpolationReport::findings.
+void AddFindings(const ParameterSet& parameters, const InterpolationOptions& options, InterpolationReport* r) {
+  std::vector<std::string>& f = r->findings;
+  const std::string rates = RatesText(parameters);
+  switch (r->level) {
+    case InterpolationLevel::kRateBounded:
+      f.push_back("nodal Lyapunov matrices Y_c exist at the stated rates (" + rates + ")");
+      break;
+    case InterpolationLevel::kFrozen:
+      f.push_back("no nodal Y_c was found at the stated rates (" + rates +
+                  "); Y_c exist for frozen parameters only, so the refinement preserves frozen stability, "
+                  "not stability at these rates");
+      break;
+    case InterpolationLevel::kNone:
+      f.push_back(r->verdict == Verdict::kInfeasible
+                      ? "no nodal Y_c exists even for frozen parameters (verified certificate): no "
+                        "stability-preserving interpolation of these node gains"
+                      : "the interpolation LMI gave no verified answer");
+      break;
+  }
+  auto loop = [&](const char* name, const CertifyReport& c) {
+    f.push_back(std::string(name) + ": " +
+                (c.verdict == Verdict::kFeasible
+                     ? "certified over the whole set at the stated rates (" + c.lyapunov.ToString() +
+                           " P, certified decay rate " + FormatNumber(c.certified_decay_rate) + " 1/s)"
+                     : std::string("NOT certified at the stated rates (") + VerdictName(c.verdict) + " with " +
+                           c.lyapunov.ToString() + " P" + (c.frozen.stable ? "; frozen stable" : "; frozen UNSTABLE") +
+                           ")"));
+  };
+  loop("the given table's loop (plain interpolation of K)", r->plain);
+  if (r->table) loop("the refined table's loop", r->preserved);
+  if (r->falsified) {
+    auto falsified = [&](const char* name, const FalsifyReport& fr) {
+      f.push_back(std::string("falsifier on ") + name + ": " +
+                  (fr.found ? "a destabilising schedule at the stated rates, growth " + FormatNumber(fr.growth_rate) +
+                                  " 1/s (CVODE)"
+                            : std::string("none found")));
+    };
+    falsified("the given table", r->plain_falsify);
+    if (r->table) falsified("the refined table", r->preserved_falsify);
+    if (r->table && r->preserved_falsify.found && !r->plain_falsify.found) {
+      f.push_back("the refinement is LESS stable than the given table: keep the given table");
+    }
+  }
+  if (r->table && r->verdict != Verdict::kFeasible && r->plain.verdict == Verdict::kFeasible) {
+    f.push_back("the given table is certified and the refined one is not: keep the given table");
+  }
+  (void)options;
+}
+
+}  // namespace
+
 InterpolationReport InterpolateTable(const LpvModel& model, const GainTable& table, LmiSolver& solver,
                                      const InterpolationOptions& options) {
   options.Check();
@@ -195,6 +257,7 @@ InterpolationReport InterpolateTable(const LpvModel& model, const GainTable& tab
   std::ostringstream out;
   if (outcome.Y.empty()) {
     report.level = InterpolationLevel::kNone;
+    AddFindings(parameters, options, &report);
     report.verdict = outcome.verdict.verdict == Verdict::kInfeasible ? Verdict::kInfeasible : Verdict::kUnknown;
     out << VerdictName(report.verdict) << ": "
         << (report.verdict == Verdict::kInfeasible
@@ -257,7 +320,10 @@ InterpolationReport InterpolateTable(const LpvModel& model, const GainTable& tab
         Falsify(*preserved_loop, ScheduleSpace::FromParameters(parameters, options.falsifier.rate), options.falsifier);
   }
   report.verdict = report.preserved.verdict;
-  out << VerdictName(report.verdict) << ": nodal Y found (" << InterpolationLevelName(report.level) << ", "
+  report.stability_preserving = report.verdict == Verdict::kFeasible;
+  AddFindings(parameters, options, &report);
+  out << VerdictName(report.verdict) << (report.stability_preserving ? "" : " (NOT stability-preserving)")
+      << ": nodal Y found (" << InterpolationLevelName(report.level) << ", "
       << (report.lmi_form == "margin" ? "LMI margin " + FormatNumber(report.lmi_margin) : std::string("feasibility form"))
       << "); K = W Y^-1 tabulated at " << refined.size() << " nodes (given "
       << grid.size() << ", node gains kept to " << FormatNumber(report.node_deviation) << ", largest ||K|| "

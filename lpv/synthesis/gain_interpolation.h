@@ -21,7 +21,11 @@
 //     plant's rates: the worst periodic schedule found and its growth rate,
 //     confirmed by a CVODE simulation.
 // The verdict is the refined table's certificate (feasible only over the
-// whole set at the plant's rate bounds).
+// whole set at the plant's rate bounds), and only such a table is
+// `stability_preserving`: a refined table whose loop is not certified at the
+// stated rates (nodal Y found for frozen parameters only, a certificate that
+// fails between the nodes, a falsifier counterexample) is reported with
+// what was and was not shown (`findings`), never as stability-preserving.
 #ifndef LPV_SYNTHESIS_GAIN_INTERPOLATION_H_
 #define LPV_SYNTHESIS_GAIN_INTERPOLATION_H_
 
@@ -97,6 +101,15 @@ struct InterpolationReport {
   bool falsified = false;
   FalsifyReport plain_falsify, preserved_falsify;
   int solves = 0;
+  /// The refined table's loop is certified over the whole set at the
+  /// plant's rate bounds (verdict feasible): only then may the table be
+  /// used or written as stability-preserving.
+  bool stability_preserving = false;
+  /// What was shown and what was not, one sentence each, in order: the
+  /// level of the nodal Y, each loop's certificate, the falsifier's
+  /// findings, and a comparison of the two tables when the refined one is
+  /// not certified.
+  std::vector<std::string> findings;
   std::string summary;
 };
 

@@ -11,6 +11,10 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -190,6 +194,49 @@ TEST(InterpolationTest, CommandLine) {
   EXPECT_EQ(testing_support::RunLpv("interpolate " + kModel).status, 2);  // no --table
   EXPECT_EQ(testing_support::RunLpv("interpolate " + kModel + " --table " + kTable + " --subdivisions 0").status, 2);
   EXPECT_EQ(testing_support::RunLpv("interpolate " + kModel + " --table /nonexistent.json").status, 2);
+}
+
+// The defect report's case (tests/data/missile): the missile's pole-placement
+// table at |aoa'| <= 1.2 /s. No nodal Y exists at that rate, only for frozen
+// parameters, and the refined table's loop is not certified at the rate
+// (the report's falsifier destabilised it, growth 0.0104 /s, but not the
+// given table): it must not be written under the requested name, and the
+// command exits 3 with what it could and could not show.
+TEST(InterpolationTest, UncertifiedRefinementIsNotWritten) {
+  const std::string data = std::string(LPV_SOURCE_DIR) + "/tests/data/missile/";
+  const std::string model = testing_support::ScratchPath("missile_rate_1.2.json");
+  {
+    std::ifstream in(data + "missile.json");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string json = text.str();
+    const std::size_t at = json.find("\"rate\": 10");
+    ASSERT_NE(at, std::string::npos);
+    json.replace(at, std::string("\"rate\": 10").size(), "\"rate\": 1.2");
+    std::ofstream(model) << json;
+  }
+  const std::string out = testing_support::ScratchPath("refined_missile.json");
+  std::remove(out.c_str());
+  const auto r = testing_support::RunLpv("interpolate " + model + " --table " + data + "missile_pp.json --no-falsify --table-out " +
+                                         out + " --json");
+  EXPECT_EQ(r.status, 3) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["level"], "frozen");
+  EXPECT_EQ(j["stability_preserving"], false);
+  EXPECT_EQ(j["written"], false);
+  EXPECT_NE(j["verdict"], "feasible");
+  EXPECT_GE(j["findings"].size(), 3u);
+  EXPECT_FALSE(std::ifstream(out).good()) << "an uncertified table was written";
+  // The same run in text form says so on stderr; without --table-out it is
+  // an analysis that ran (exit 0).
+  const auto text = testing_support::RunLpv("interpolate " + model + " --table " + data + "missile_pp.json --no-falsify --table-out " + out);
+  EXPECT_EQ(text.status, 3);
+  EXPECT_NE(text.err.find("not written"), std::string::npos) << text.err;
+  EXPECT_NE(text.out.find("frozen parameters only"), std::string::npos) << text.out;
+  EXPECT_EQ(testing_support::RunLpv("interpolate " + model + " --table " + data + "missile_pp.json --no-falsify").status, 0);
+  // An output path that cannot be written is refused before any work.
+  EXPECT_EQ(testing_support::RunLpv("interpolate " + model + " --table " + data + "missile_pp.json --table-out /nonexistent/x.json").status, 2);
+  std::remove(model.c_str());
 }
 
 }  // namespace
