@@ -416,6 +416,12 @@ CertifyReport CertifyBoxPolynomialScaled(const std::vector<PolynomialTerm>& term
       MakePolynomialFunction(terms, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(d)),
                              Eigen::VectorXd::Ones(static_cast<Eigen::Index>(d)));
 
+  {
+    const double n = static_cast<double>(terms.front().coefficient.rows());
+    CheckLmiSize(static_cast<double>(MakeLyapunovBasis(options.lyapunov, parameters).size()) * n * (n + 1) / 2 + 1,
+                 options.lyapunov.ToString() + " P of " + std::to_string(terms.front().coefficient.rows()) + " states",
+                 options.max_lmi_scalars);
+  }
   CertifyReport report;
   report.lyapunov = options.lyapunov;
   report.parameter_names = parameters.Names();

@@ -35,6 +35,11 @@ RoundOutcome SolveRound(const MatrixFunction& A, const LyapunovBasis& basis,
                         const CertifyOptions& options, CertifyReport* report,
                         const std::vector<std::string>& sample_labels = {}) {
   RoundOutcome outcome;
+  const double n = static_cast<double>(A.rows());
+  CheckLmiSize(static_cast<double>(basis.size()) * n * (n + 1) / 2 + 1,
+               options.lyapunov.ToString() + " P of " + std::to_string(A.rows()) + " states (" +
+                   std::to_string(basis.size()) + " matrix term" + (basis.size() == 1 ? "" : "s") + ")",
+               options.max_lmi_scalars);
   LyapunovLmiOptions lmi_options;
   lmi_options.decay_rate = options.decay_rate;
   lmi_options.condition_bound = options.condition_bound;
@@ -127,6 +132,16 @@ void CheckCommon(const CertifyOptions& options) { options.Check(); }
 
 }  // namespace
 
+void CheckLmiSize(double scalars, const std::string& what, long max_scalars) {
+  if (scalars <= static_cast<double>(max_scalars)) return;
+  ThrowInputError("certify", "size",
+                  "the LMI of the " + what + " has " + FormatNumber(std::round(scalars)) +
+                      " decision scalars, above the limit " + std::to_string(max_scalars) +
+                      " (the solver's dense Newton systems grow like its cube: measured 8 s at 820, 70 s at 1830; "
+                      "about an hour at 7000): reduce the model (fewer states or a lower class), or raise the limit "
+                      "(--max-scalars); a constant A of any size is decided by the Lyapunov equation");
+}
+
 VerdictOptions StabilityVerdictOptions() {
   VerdictOptions options;
   options.min_certified_radius = kStabilityResolution;
@@ -144,6 +159,7 @@ void CertifyOptions::Check() const {
     ThrowInputError(kSource, "min_axis_samples", "must be >= 2", std::to_string(min_axis_samples));
   }
   if (max_rounds < 1) ThrowInputError(kSource, "max_rounds", "must be >= 1", std::to_string(max_rounds));
+  if (max_lmi_scalars < 1) ThrowInputError(kSource, "max_lmi_scalars", "must be >= 1", std::to_string(max_lmi_scalars));
   if (polya_order < 0 || polya_order > 12) {
     ThrowInputError(kSource, "polya_order", "must be an integer in 0..12", std::to_string(polya_order));
   }
@@ -273,6 +289,16 @@ CertifyReport CertifyScaled(const MatrixFunction& A, const ParameterSet& paramet
   }
   const bool convexity = vertex_convexity && report.basis.size() == 1;
   report.samples = convexity ? BoxCorners(parameters) : ProductPoints(axes);
+  // The LMI's size before it is built: one block per sample and rate vertex.
+  const double blocks = static_cast<double>(report.samples.size()) * static_cast<double>(report.rate_vertices.size());
+  if (blocks > kMaxLmiBlocks) {
+    ThrowInputError("certify", "size",
+                    "the LMI would have " + FormatNumber(blocks) + " blocks (" + std::to_string(report.samples.size()) +
+                        " sample points x " + std::to_string(report.rate_vertices.size()) +
+                        " rate vertices; limit " + FormatNumber(kMaxLmiBlocks) +
+                        "): give coarser grids, fewer parameters with bounded rates, or the constant class "
+                        "(one rate vertex)");
+  }
   const bool constant = IsConstantOver(A, report.samples, parameters);
   if (constant) {
     CertifyReport lti = report;

@@ -73,6 +73,31 @@ constexpr double kStabilityResolution = 1e10;
 /// VerdictOptions with min_certified_radius = kStabilityResolution.
 VerdictOptions StabilityVerdictOptions();
 
+/// Default of CertifyOptions::max_lmi_scalars (n = 50 states with a constant
+/// P: 1275 scalars).
+constexpr long kDefaultMaxLmiScalars = 1300;
+
+/// Throws InputError (source "certify") when an LMI of `scalars` decision
+/// scalars (`what`: "constant P of 60 states") exceeds options'
+/// max_lmi_scalars, with the estimate and what to do instead.
+void CheckLmiSize(double scalars, const std::string& what, long max_scalars);
+
+/// Largest number of sampled LMI blocks (samples x rate vertices) of a box
+/// certification: beyond it the problem is refused before it is built.
+constexpr double kMaxLmiBlocks = 100000;
+
+/// Largest number of enumerated rate vertices of a polytope (kAuto): 8, so
+/// that N <= 4 vertices (2, 6 and 6 rate vertices) are enumerated exactly.
+/// Measured on the report's 6-state polytopes (Ipopt): 5 vertices, 30 rate
+/// vertices, 1.9 s enumerated against 0.45 s with the slack bound (decay
+/// rate 0.7183 against 0.7121); 6 vertices, 20 rate vertices, 8.4 s
+/// against 0.6 s.
+constexpr double kMaxEnumeratedRateVertices = 8;
+/// Largest number of Polya coefficient conditions of a polytope
+/// certification: beyond it the problem is refused (InputError) with the
+/// reason and the alternatives.
+constexpr double kMaxPolyaConditions = 20000;
+
 /// Options of Certify (defaults here only).
 struct CertifyOptions {
   LyapunovClass lyapunov;       ///< default constant
@@ -83,6 +108,14 @@ struct CertifyOptions {
   int min_axis_samples = 5;
   /// LMI solves with added samples before giving up (>= 1).
   int max_rounds = 12;
+  /// Largest number of decision scalars of one LMI (the P_k's entries and
+  /// any slack): the solver's Newton systems are dense in them, so the time
+  /// per iteration grows like their cube (measured: 820 scalars, n = 40 with
+  /// a constant P, 8 s; 1830, n = 60, 70 s and 850 MB). A larger problem is
+  /// refused before it is built (InputError naming the size and the
+  /// alternatives); a constant A of any size is decided by the Lyapunov
+  /// equation instead.
+  long max_lmi_scalars = kDefaultMaxLmiScalars;
   /// Polya order d >= 0: of a parameter-dependent P on a polytope
   /// (simplex_lyapunov.h), or the degree elevation of the box conditions
   /// (box_polya.h) when box_conditions is kPolya; otherwise unused.
@@ -93,6 +126,13 @@ struct CertifyOptions {
   /// and the constant, affine and poly:G classes only, no sampling).
   enum class BoxConditions { kRefinement, kPolya };
   BoxConditions box_conditions = BoxConditions::kRefinement;
+  /// How the rate term of a parameter-dependent P on a polytope enters:
+  /// kVertices enumerates the rate vertices (exact, but their number grows
+  /// like N 2^N / sqrt(N)), kSlack bounds it by slack matrices (2N
+  /// conditions, sufficient), kAuto uses the vertices up to
+  /// kMaxEnumeratedRateVertices of them and the slack above.
+  enum class SimplexRateTerm { kAuto, kVertices, kSlack };
+  SimplexRateTerm simplex_rate_term = SimplexRateTerm::kAuto;
   /// Solver options. solve.warm_start, when set and of the size of the
   /// margin form's decision vector, starts the first margin solve there (it
   /// is never passed to the feasibility form).
@@ -104,6 +144,19 @@ struct CertifyOptions {
   FrozenAnalysisOptions frozen;
   /// Throws InputError (source "certify options") for invalid values.
   void Check() const;
+};
+
+/// The rate term of a parameter-dependent P on a polytope bounded by slack
+/// matrices instead of enumerated at the rate vertices (simplex_lyapunov.h):
+/// with Q(alpha), Z(alpha) and X_j(alpha) homogeneous of degree g - 1
+/// (exponents of HomogeneousExponents(N, g - 1)), X_j >= +-(dP/dalpha_j - Q)
+/// and Z >= sum_j X_j on the simplex give dP/dt <= nu Z for every
+/// admissible rate.
+struct SimplexRateSlack {
+  double nu = 0.0;                           ///< the bound on |alpha_i'| [1/s]
+  std::vector<Eigen::MatrixXd> Q;            ///< one per exponent
+  std::vector<Eigen::MatrixXd> Z;            ///< one per exponent
+  std::vector<std::vector<Eigen::MatrixXd>> X;  ///< X[j][m], j over the N vertices
 };
 
 /// What a feasible verdict covers.
@@ -171,6 +224,11 @@ struct CertifyReport {
   /// The certificate's P_k (feasible or marginal), in the original state
   /// coordinates: V = x' P(rho) x.
   std::vector<Eigen::MatrixXd> P;
+  /// Part of a polytope certificate whose rate term was bounded by slack
+  /// matrices (has_rate_slack; the matrices in the original coordinates,
+  /// like P).
+  bool has_rate_slack = false;
+  SimplexRateSlack rate_slack;
   std::vector<Eigen::VectorXd> samples;
   std::vector<Eigen::VectorXd> rate_vertices;
   std::vector<std::string> parameter_names;

@@ -15,7 +15,14 @@ using Json = nlohmann::ordered_json;
 Json PointJson(const FrozenPointReport& p) {
   Json j;
   j["label"] = p.label;
-  j["rho"] = VectorJson(p.rho);
+  if (!p.weights.empty()) {
+    // A point of a polytope: its support only (vertex numbers from 1).
+    Json weights = Json::array();
+    for (const auto& [i, w] : p.weights) weights.push_back({{"vertex", i + 1}, {"weight", w}});
+    j["weights"] = weights;
+  } else {
+    j["rho"] = VectorJson(p.rho);
+  }
   j["spectral_abscissa"] = NumberOrNull(p.spectral_abscissa);
   j["min_damping"] = NumberOrNull(p.min_damping);
   Json modes = Json::array();
@@ -128,6 +135,17 @@ Json CertifyReportJson(const CertifyReport& report, double decay) {
   j["frozen_check"] = frozen;
   if (report.verdict == Verdict::kFeasible || report.marginal) {
     j["certificate"] = CertificateJson(report.basis, report.P);
+    if (report.has_rate_slack) {
+      Json q = Json::array(), z = Json::array(), x = Json::array();
+      for (const Eigen::MatrixXd& m : report.rate_slack.Q) q.push_back(MatrixJson(m));
+      for (const Eigen::MatrixXd& m : report.rate_slack.Z) z.push_back(MatrixJson(m));
+      for (const auto& xj : report.rate_slack.X) {
+        Json row = Json::array();
+        for (const Eigen::MatrixXd& m : xj) row.push_back(MatrixJson(m));
+        x.push_back(row);
+      }
+      j["certificate"]["rate_slack"] = {{"nu", report.rate_slack.nu}, {"Q", q}, {"Z", z}, {"X", x}};
+    }
   }
   if (report.verdict == Verdict::kInfeasible) {
     // What the certificate excludes: every P of the class (scaled to P >= I,

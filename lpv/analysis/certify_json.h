@@ -37,7 +37,9 @@ nlohmann::ordered_json ScalingJson(const ProblemScaling& scaling);
 ///   "rho", "spectral_abscissa", "min_damping"}, "worst_damping" {...},
 ///   "unstable" [labels]},
 ///   "certificate" (feasible or marginal) {"basis": [exponent vectors], "offset",
-///   "scale", "P": [matrices]}, "infeasibility_radius" (infeasible only: the
+///   "scale", "P": [matrices], and for a polytope whose rate term is bounded
+///   by slack matrices "rate_slack": {"nu", "Q": [matrices], "Z": [matrices], "X": [[matrices]
+///   per vertex]}}, "infeasibility_radius" (infeasible only: the
 ///   certificate excludes every P of the class, scaled to P >= I and
 ///   -Vdot >= I at the samples, with coefficients of norm below it),
 ///   "note" (what an unknown or infeasible verdict rests on, when known),

@@ -147,6 +147,15 @@ void FinishCertifyReport(const ProblemScaling& scaling, const CertifyOptions& op
   r->scale_free_margin = scaling.reference_rate > 0.0 ? r->certified_decay_rate / scaling.reference_rate : 0.0;
   // Back to the original problem.
   for (Eigen::MatrixXd& p : r->P) p = scaling.ToOriginalLyapunov(p);
+  if (r->has_rate_slack) {
+    r->rate_slack.nu *= sigma;
+    // X_j, Q bound rates of change of P: like P in the states, and rates.
+    for (Eigen::MatrixXd& q : r->rate_slack.Q) q = scaling.ToOriginalLyapunov(q);
+    for (Eigen::MatrixXd& z : r->rate_slack.Z) z = scaling.ToOriginalLyapunov(z);
+    for (auto& xj : r->rate_slack.X) {
+      for (Eigen::MatrixXd& x : xj) x = scaling.ToOriginalLyapunov(x);
+    }
+  }
   for (Eigen::VectorXd& v : r->rate_vertices) v *= sigma;
   if (std::isfinite(r->lmi_margin)) r->lmi_margin *= sigma;
   ScaleFrozen(sigma, &r->frozen);

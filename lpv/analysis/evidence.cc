@@ -237,6 +237,17 @@ EvidencePackage ReadEvidence(const std::string& dir) {
       if (package.P.size() != package.basis.size()) {
         ThrowInputError(path, "certificate.P", "one matrix per basis term is required");
       }
+      if (c.contains("rate_slack")) {
+        const nlohmann::json& rs = c.at("rate_slack");
+        package.has_rate_slack = true;
+        package.rate_slack.nu = rs.at("nu").get<double>();
+        for (const auto& m : rs.at("Q")) package.rate_slack.Q.push_back(MatrixFrom(m, path, "certificate.rate_slack.Q"));
+        for (const auto& m : rs.at("Z")) package.rate_slack.Z.push_back(MatrixFrom(m, path, "certificate.rate_slack.Z"));
+        for (const auto& row : rs.at("X")) {
+          package.rate_slack.X.emplace_back();
+          for (const auto& m : row) package.rate_slack.X.back().push_back(MatrixFrom(m, path, "certificate.rate_slack.X"));
+        }
+      }
       if (result.contains("scaling")) {
         const nlohmann::json& sc = result.at("scaling");
         package.scaling.time_scale = sc.at("time_scale").get<double>();
@@ -392,8 +403,35 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
       return fail("P depends on the weights but the model's simplex_rate is unbounded");
     }
     const double nu = degree >= 1 ? system.simplex_rate / sigma : 0.0;
-    const PolyaCheck p = CheckPolyaCertificate(vertices, degree, scaled_p, settings.value("polya_order", 0), decay,
-                                               SimplexRateVertices(d, nu));
+    // The model's rate bound, not the document's; the slack in the scaled
+    // coordinates like P.
+    SimplexRateSlack slack;
+    if (package.has_rate_slack) {
+      slack.nu = nu;
+      for (const Eigen::MatrixXd& q : package.rate_slack.Q) {
+        if (q.rows() != A.rows() || q.cols() != A.rows()) return fail("a rate slack matrix has the wrong size");
+        slack.Q.push_back(scaling.ToScaledLyapunov(q));
+      }
+      for (const Eigen::MatrixXd& z : package.rate_slack.Z) {
+        if (z.rows() != A.rows() || z.cols() != A.rows()) return fail("a rate slack matrix has the wrong size");
+        slack.Z.push_back(scaling.ToScaledLyapunov(z));
+      }
+      for (const auto& xj : package.rate_slack.X) {
+        slack.X.emplace_back();
+        for (const Eigen::MatrixXd& x : xj) {
+          if (x.rows() != A.rows() || x.cols() != A.rows()) return fail("a rate slack matrix has the wrong size");
+          slack.X.back().push_back(scaling.ToScaledLyapunov(x));
+        }
+      }
+    }
+    PolyaCheck p;
+    try {
+      p = CheckPolyaCertificate(vertices, degree, scaled_p, settings.value("polya_order", 0), decay,
+                                package.has_rate_slack ? std::vector<Eigen::VectorXd>{} : SimplexRateVertices(d, nu),
+                                package.has_rate_slack ? &slack : nullptr);
+    } catch (const std::invalid_argument& e) {
+      return fail(std::string("the certificate does not fit the model: ") + e.what());
+    }
     check.passed = p.passed;
     check.margin = sigma * p.margin;
     s << " by " << p.coefficients << " Polya coefficients: margin " << FormatNumber(p.margin);

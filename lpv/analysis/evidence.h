@@ -72,6 +72,9 @@ struct EvidencePackage {
   /// The scale-free form the certificate was found and is checked in (as
   /// recorded; identity for packages without one).
   ProblemScaling scaling;
+  /// The polytope certificate's rate slack, when it has one.
+  bool has_rate_slack = false;
+  SimplexRateSlack rate_slack;
   /// The content of a listed file (InputError when not listed).
   const std::string& File(const std::string& name) const;
 };

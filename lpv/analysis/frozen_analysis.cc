@@ -171,41 +171,49 @@ FrozenAnalysis AnalyseFrozenPolytope(const std::vector<Eigen::MatrixXd>& vertice
   // Lattice size binom(q + N - 1, N - 1); reduce q until it fits.
   auto lattice_size = [nv](int q) {
     double size = 1.0;
-    for (std::size_t k = 1; k < nv; ++k) size = size * static_cast<double>(q + static_cast<int>(k)) / static_cast<double>(k);
+    for (int k = 1; k <= q; ++k) size = size * static_cast<double>(nv - 1 + static_cast<std::size_t>(k)) / k;
     return size;
   };
   int q = options.subdivisions;
   while (q > 1 && lattice_size(q) > static_cast<double>(options.max_points)) q = std::max(1, q / 2);
   result.subdivisions = q;
   FrozenAccumulator accumulator(&result);
-  std::vector<int> k(nv, 0);
-  std::function<void(std::size_t, int)> visit = [&](std::size_t i, int left) {
-    if (i + 1 == nv) {
-      k[i] = left;
-      Eigen::VectorXd alpha(static_cast<Eigen::Index>(nv));
-      Eigen::MatrixXd a = Eigen::MatrixXd::Zero(vertices[0].rows(), vertices[0].cols());
-      for (std::size_t j = 0; j < nv; ++j) {
-        alpha(static_cast<Eigen::Index>(j)) = static_cast<double>(k[j]) / q;
-        a += alpha(static_cast<Eigen::Index>(j)) * vertices[j];
-      }
-      std::string label = "alpha=(";
-      for (std::size_t j = 0; j < nv; ++j) {
-        label += (j ? ", " : "") + std::to_string(k[j]) + "/" + std::to_string(q);
-      }
-      accumulator.Add(AnalysePoint(a, alpha, label + ")"));
-      return;
-    }
-    for (int v = left; v >= 0; --v) {
-      k[i] = v;
-      visit(i + 1, left - v);
-    }
+  auto vertex_point = [&](std::size_t i) {
+    FrozenPointReport p = AnalysePoint(vertices[i], Eigen::VectorXd(), "vertex " + std::to_string(i + 1));
+    p.weights = {{static_cast<int>(i), 1.0}};
+    return p;
   };
-  visit(0, q);
-  for (std::size_t i = 0; i < nv; ++i) {
-    Eigen::VectorXd alpha = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nv));
-    alpha(static_cast<Eigen::Index>(i)) = 1.0;
-    result.nodes.push_back(AnalysePoint(vertices[i], alpha, "vertex " + std::to_string(i + 1)));
+  if (q == 1) {
+    for (std::size_t i = 0; i < nv; ++i) accumulator.Add(vertex_point(i));
+  } else {
+    // The lattice points as multisets i_1 <= ... <= i_q of vertex indices:
+    // alpha_i = (multiplicity of i) / q.
+    std::vector<std::size_t> index(static_cast<std::size_t>(q), 0);
+    while (true) {
+      Eigen::MatrixXd a = Eigen::MatrixXd::Zero(vertices[0].rows(), vertices[0].cols());
+      std::vector<std::pair<int, double>> weights;
+      std::string label = "alpha=(";
+      for (std::size_t k = 0; k < index.size();) {
+        std::size_t count = 1;
+        while (k + count < index.size() && index[k + count] == index[k]) ++count;
+        a += (static_cast<double>(count) / q) * vertices[index[k]];
+        weights.emplace_back(static_cast<int>(index[k]), static_cast<double>(count) / q);
+        label += (k ? ", " : "") + std::to_string(index[k] + 1) + ": " + std::to_string(count) + "/" + std::to_string(q);
+        k += count;
+      }
+      FrozenPointReport p = AnalysePoint(a, Eigen::VectorXd(), label + ")");
+      p.weights = std::move(weights);
+      accumulator.Add(std::move(p));
+      // Next multiset: the rightmost index below nv - 1 steps up, and every
+      // index after it takes its value.
+      std::size_t k = index.size();
+      while (k > 0 && index[k - 1] == nv - 1) --k;
+      if (k == 0) break;
+      const std::size_t v = index[k - 1] + 1;
+      for (std::size_t t = k - 1; t < index.size(); ++t) index[t] = v;
+    }
   }
+  for (std::size_t i = 0; i < nv; ++i) result.nodes.push_back(vertex_point(i));
   return result;
 }
 

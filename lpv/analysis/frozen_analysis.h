@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <complex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lpv/analysis/matrix_function.h"
@@ -32,7 +33,11 @@ std::vector<Mode> Modes(const Eigen::MatrixXd& A);
 
 /// The frozen analysis of one point.
 struct FrozenPointReport {
-  Eigen::VectorXd rho;  ///< parameter values (or simplex weights)
+  Eigen::VectorXd rho;  ///< parameter values (empty for a point of a polytope)
+  /// A point of a polytope: its non-zero simplex weights (vertex index from
+  /// 0, weight), so that a point of a 3000-vertex polytope costs its support
+  /// only.
+  std::vector<std::pair<int, double>> weights;
   std::string label;    ///< "rho=0.5", "(airspeed=40, altitude=3000)", "vertex 2"
   std::vector<Mode> modes;
   /// max Re(lambda) [1/s]: < 0 iff the frozen system is stable.
@@ -91,7 +96,8 @@ FrozenAnalysis AnalyseFrozen(const MatrixFunction& A, const std::vector<std::vec
 /// The frozen check of a polytope sum_i alpha_i A_i over the simplex: the
 /// vertices ("vertex i", 1-based) and every point of the simplex lattice
 /// alpha = k / q (k_i integers summing to q = subdivisions, reduced to stay
-/// within max_points).
+/// within max_points), labelled by their support ("alpha=(1: 1/2, 3: 1/2)").
+/// Each point costs O(q n^2), independently of the number of vertices.
 FrozenAnalysis AnalyseFrozenPolytope(const std::vector<Eigen::MatrixXd>& vertices,
                                      const FrozenAnalysisOptions& options = {});
 

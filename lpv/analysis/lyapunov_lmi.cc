@@ -184,6 +184,10 @@ LyapunovLmi BuildLyapunovLmi(const MatrixFunction& A, const LyapunovBasis& basis
     problem.AddLmi(lower_name + " at " + label, P - LmiExpression::Constant(lower * I), 0.0, role);
     if (margin) problem.AddLmi("P <= I at " + label, LmiExpression::Constant(I) - P, 0.0, role);
   }
+  // The rate vertices' labels, once (a polytope's rate vector has one entry
+  // per vertex).
+  std::vector<std::string> rate_labels;
+  for (const Eigen::VectorXd& v : rate_vertices) rate_labels.push_back(RateLabel(v));
   double largest_a = 0.0;
   for (std::size_t s = 0; s < samples.size(); ++s) {
     const Eigen::VectorXd& rho = samples[s];
@@ -191,7 +195,8 @@ LyapunovLmi BuildLyapunovLmi(const MatrixFunction& A, const LyapunovBasis& basis
     largest_a = std::max(largest_a, a.norm());
     if (!a.allFinite()) ThrowInputError(kSource, "A", "non-finite entry at " + label_of(s));
     const std::string label = label_of(s);
-    for (const Eigen::VectorXd& v : rate_vertices) {
+    for (std::size_t r = 0; r < rate_vertices.size(); ++r) {
+      const Eigen::VectorXd& v = rate_vertices[r];
       if (static_cast<std::size_t>(v.size()) != basis.dims() || !v.allFinite()) {
         ThrowInputError(kSource, "rate_vertices",
                         "each must have " + std::to_string(basis.dims()) + " finite entries");
@@ -210,7 +215,7 @@ LyapunovLmi BuildLyapunovLmi(const MatrixFunction& A, const LyapunovBasis& basis
       LmiExpression M = -dv;
       if (margin) M -= problem.Scaled(lmi.t, I);
       const std::string name = "lyapunov at " + label +
-                               (rate_vertices.size() > 1 || v.size() > 0 ? ", " + RateLabel(v) : "");
+                               (rate_vertices.size() > 1 || !v.isZero(0.0) ? ", " + rate_labels[r] : "");
       problem.AddLmi(name, M, margin || check ? 0.0 : 1.0,
                      constant && samples.size() == 1 ? LmiRole::kRequired : role);
     }

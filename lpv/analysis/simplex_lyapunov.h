@@ -50,9 +50,19 @@ struct PolyaCheck {
   double p_max = 0.0;  ///< largest lambda_max over P's coefficients
   std::size_t coefficients = 0;
 };
+/// With `slack` the rate term is bounded by it instead (rate_vertices is
+/// then unused): the 2N bounds X_j +- (dP/dalpha_j - Q) are checked
+/// coefficient by coefficient, and what they miss of positive
+/// semidefiniteness (a solver leaves them active) is charged to the margin
+/// (nu sum_j eps_j).
 PolyaCheck CheckPolyaCertificate(const std::vector<Eigen::MatrixXd>& vertices, int degree,
                                  const std::vector<Eigen::MatrixXd>& P, int polya, double decay,
-                                 const std::vector<Eigen::VectorXd>& rate_vertices);
+                                 const std::vector<Eigen::VectorXd>& rate_vertices,
+                                 const SimplexRateSlack* slack = nullptr);
+
+/// SimplexRateVertices(N, nu).size() for nu > 0, without enumerating them:
+/// N binom(N - 1, (N - 1) / 2) for odd N, binom(N, N / 2) for even N.
+double SimplexRateVertexCount(std::size_t n);
 
 /// All exponent vectors of N variables with total degree g, in the order
 /// used for the P_k (lexicographic, first variable highest).
@@ -65,10 +75,13 @@ LyapunovBasis HomogeneousBasis(std::size_t n, int g);
 
 /// Certifies a polytopic model with P homogeneous of degree g =
 /// options.lyapunov.degree (affine: 1; poly:G: G) and Polya order
-/// options.polya_order. The guarantee is kWholeSetPolya. Throws InputError
+/// options.polya_order. The guarantee is kWholeSetPolya. The rate term is
+/// enumerated or bounded by slack matrices (CertifyOptions::
+/// simplex_rate_term; the report's method says which). Throws InputError
 /// for a model that is not polytopic, a degree >= 1 with an unbounded
 /// simplex_rate (P may not depend on weights that move arbitrarily fast:
-/// use the constant class), or invalid options.
+/// use the constant class), more than kMaxPolyaConditions coefficient
+/// conditions (with the count and the alternatives), or invalid options.
 CertifyReport CertifyPolytope(const LpvModel& model, LmiSolver& solver, const CertifyOptions& options);
 
 }  // namespace lpv

@@ -35,6 +35,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: lpv certify FILE [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] "
     "[--condition-bound K] [--solver ipopt|csdp] [--max-cells N] [--polya D] [--whole-set refinement|polya]\n"
+    "       [--rate-term auto|vertices|slack] [--max-scalars M] "
     "       [--table TABLE.json] "
     "       [--evidence DIR] [--json]\n"
     "       lpv certify lesson [--nodes 0,0.5,1] [--rate 0.9] [--no-search] [same options]";

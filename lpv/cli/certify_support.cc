@@ -26,7 +26,8 @@ void PrintPoint(std::ostream& out, const char* what, const FrozenPointReport& p)
 }  // namespace
 
 std::set<std::string> CertifyValuedOptions() {
-  return {"--lyapunov", "--decay", "--condition-bound", "--solver", "--max-cells", "--evidence", "--polya", "--whole-set"};
+  return {"--lyapunov", "--decay", "--condition-bound", "--solver", "--max-cells", "--evidence", "--polya", "--whole-set",
+          "--rate-term", "--max-scalars"};
 }
 
 CertifySetup ParseCertifySetup(const ParsedOptions& parsed) {
@@ -39,11 +40,21 @@ CertifySetup ParseCertifySetup(const ParsedOptions& parsed) {
   if (auto v = parsed.Number("--condition-bound", 1.0, inf, true)) setup.options.condition_bound = *v;
   if (auto v = parsed.Integer("--max-cells", 1, 100000000)) setup.options.whole_set.max_cells = *v;
   if (auto v = parsed.Integer("--polya", 0, 12)) setup.options.polya_order = static_cast<int>(*v);
+  if (auto v = parsed.Integer("--max-scalars", 1, 100000000)) setup.options.max_lmi_scalars = *v;
   if (auto text = parsed.Text("--whole-set")) {
     if (*text == "polya") {
       setup.options.box_conditions = CertifyOptions::BoxConditions::kPolya;
     } else if (*text != "refinement") {
       throw UsageError{"--whole-set must be refinement or polya (got '" + *text + "')"};
+    }
+  }
+  if (auto text = parsed.Text("--rate-term")) {
+    if (*text == "vertices") {
+      setup.options.simplex_rate_term = CertifyOptions::SimplexRateTerm::kVertices;
+    } else if (*text == "slack") {
+      setup.options.simplex_rate_term = CertifyOptions::SimplexRateTerm::kSlack;
+    } else if (*text != "auto") {
+      throw UsageError{"--rate-term must be auto, vertices or slack (got '" + *text + "')"};
     }
   }
   if (auto text = parsed.Text("--solver")) {

@@ -19,7 +19,9 @@
 namespace lpv::cli {
 
 /// --lyapunov, --decay, --condition-bound, --solver, --max-cells, --evidence,
-/// --polya (Polya order for a parameter-dependent P on a polytope).
+/// --polya (Polya order for a parameter-dependent P on a polytope),
+/// --whole-set, --rate-term (auto|vertices|slack: the rate term of a
+/// parameter-dependent P on a polytope).
 std::set<std::string> CertifyValuedOptions();
 
 struct CertifySetup {

@@ -4,6 +4,7 @@
 // usage or input.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <cstdio>
 
 #include <cmath>
 #include <filesystem>
@@ -103,6 +104,75 @@ TEST(CertifyCommandTest, LoopMarginsOfAnOpenLoopUnstablePlant) {
   }
   const CliResult text = RunLpv("certify " + data + "missile.json --table " + data + "missile_affine_table.json");
   EXPECT_NE(text.out.find("-11.38 dB"), std::string::npos) << text.out;
+}
+
+// Issue 24 item 3: sizes that grew without bound. A 1000-vertex polytope
+// with a constant P is evaluated vertex by vertex and reported by vertex
+// number (the report: 7.9 s, 37 MB of JSON for 3000 vertices); a constant A
+// of 60 states is decided by the Lyapunov equation (43.5 s before); a
+// 60-state polytope is refused with its size (exit 2), not left to run for
+// minutes; a slack-bounded rate term re-verifies from its evidence package.
+TEST(CertifyCommandTest, SizesStayBoundedAndLargeProblemsAreRefused) {
+  const std::string big = testing_support::ScratchPath("polytope_1000.json");
+  {
+    std::ofstream out(big);
+    out << R"({"format": "lpv-problem/1", "name": "1000 vertices", "A": {"vertices": [)";
+    for (int i = 0; i < 1000; ++i) {
+      const double s = 0.5 * std::sin(0.37 * i), c = 0.5 * std::cos(0.11 * i);
+      out << (i ? ", " : "") << "[[" << -1.0 - 0.2 * c << ", " << s << "], [" << -s << ", " << -2.0 + 0.3 * s << "]]";
+    }
+    out << "]}}";
+  }
+  const CliResult r = RunLpv("certify " + big + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_LT(r.out.size(), 1000u * 1000u) << "JSON of " << r.out.size() << " bytes";
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["verdict"], "feasible");
+  const nlohmann::json& first = j["frozen_check"]["nodes"][0];
+  EXPECT_EQ(first["label"], "vertex 1");
+  ASSERT_EQ(first["weights"].size(), 1u);
+  EXPECT_EQ(first["weights"][0]["vertex"], 1);
+  std::remove(big.c_str());
+
+  const std::string data = std::string(LPV_SOURCE_DIR) + "/tests/data/";
+  const CliResult lti = RunLpv("certify " + data + "minus_identity_60.json --json");
+  ASSERT_EQ(lti.status, 0) << lti.err;
+  const nlohmann::json l = nlohmann::json::parse(lti.out);
+  EXPECT_EQ(l["verdict"], "feasible");
+  EXPECT_EQ(l["solver"], "lyapunov-equation");
+  EXPECT_NEAR(l["certified_decay_rate"].get<double>(), 1.0, 1e-9);  // dx/dt = -x
+
+  const std::string wide = testing_support::ScratchPath("polytope_60_states.json");
+  {
+    std::ofstream out(wide);
+    out << R"({"format": "lpv-problem/1", "name": "60 states", "A": {"vertices": [)";
+    for (int v = 0; v < 2; ++v) {
+      out << (v ? ", " : "") << "[";
+      for (int i = 0; i < 60; ++i) {
+        out << (i ? ", " : "") << "[";
+        for (int k = 0; k < 60; ++k) out << (k ? ", " : "") << (i == k ? -1.0 - v : (k == i + 1 ? 0.1 : 0.0));
+        out << "]";
+      }
+      out << "]";
+    }
+    out << "]}}";
+  }
+  const CliResult refused = RunLpv("certify " + wide);
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("1831 decision scalars"), std::string::npos) << refused.err;
+  std::remove(wide.c_str());
+
+  const std::string dir = testing_support::ScratchPath("slack_evidence");
+  std::filesystem::remove_all(dir);
+  const CliResult slack = RunLpv("certify " + data + "poly6.json --lyapunov affine --rate-term slack --evidence " + dir + " --json");
+  ASSERT_EQ(slack.status, 0) << slack.err;
+  const nlohmann::json sj = nlohmann::json::parse(slack.out);
+  EXPECT_EQ(sj["verdict"], "feasible");
+  EXPECT_TRUE(sj["certificate"].contains("rate_slack"));
+  const CliResult v = RunLpv("verify " + dir + " --json");
+  EXPECT_EQ(v.status, 0) << v.err;
+  EXPECT_EQ(nlohmann::json::parse(v.out)["verified"], true) << v.out;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CertifyCommandTest, HumanReportNamesVerdictGuaranteeAndFrozenCheck) {

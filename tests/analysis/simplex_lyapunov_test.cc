@@ -131,5 +131,79 @@ TEST(SimplexLyapunovTest, UnboundedWeightRatesNeedTheConstantClass) {
   EXPECT_THROW(CertifyModel(Oscillator(5.0, "1"), *solver, bad), InputError);
 }
 
+TEST(SimplexLyapunovTest, RateVertexCountIsTheEnumerationsSize) {
+  for (std::size_t n = 2; n <= 10; ++n) {
+    EXPECT_EQ(SimplexRateVertexCount(n), static_cast<double>(SimplexRateVertices(n, 1.0).size())) << n;
+  }
+  EXPECT_EQ(SimplexRateVertexCount(20), 184756.0);  // binom(20, 10)
+}
+
+// The first 5 vertices of the report's 6-vertex polytope (tests/data/
+// poly6.json, 6 states, |alpha'| <= 1): 30 rate vertices give 450
+// coefficient conditions; the slack bound of the rate term needs 15 + 11 N.
+// Both certify; the slack is sufficient only, so it certifies a decay rate
+// no higher than the enumeration, and no lower than the constant P's (which
+// it contains: X_j = 0, Q = P).
+TEST(SimplexLyapunovTest, SlackRateTermIsPolynomialAndBetweenConstantAndExact) {
+  LpvProblem problem = LoadProblemFile(std::string(LPV_SOURCE_DIR) + "/tests/data/poly6.json");
+  {
+    LpvModelData data;
+    data.name = "5 vertices";
+    std::vector<Eigen::MatrixXd> five(problem.model.a().matrices().begin(), problem.model.a().matrices().begin() + 5);
+    data.a = ParameterMatrix::Polytopic(five);
+    data.simplex_rate = problem.model.simplex_rate();
+    problem.model = LpvModel(std::move(data));
+  }
+  const auto solver = std::shared_ptr<LmiSolver>(MakeIpoptSolver());
+  CertifyOptions o = Affine();
+  const CertifyReport automatic = CertifyModel(problem.model, *solver, o);
+  ASSERT_EQ(automatic.verdict, Verdict::kFeasible) << automatic.summary;
+  EXPECT_TRUE(automatic.has_rate_slack);
+  EXPECT_NE(automatic.method.find("slack"), std::string::npos) << automatic.method;
+  o.simplex_rate_term = CertifyOptions::SimplexRateTerm::kVertices;
+  const CertifyReport exact = CertifyModel(problem.model, *solver, o);
+  ASSERT_EQ(exact.verdict, Verdict::kFeasible) << exact.summary;
+  EXPECT_FALSE(exact.has_rate_slack);
+  CertifyOptions constant;
+  const CertifyReport c = CertifyModel(problem.model, *solver, constant);
+  ASSERT_EQ(c.verdict, Verdict::kFeasible);
+  EXPECT_LE(automatic.certified_decay_rate, exact.certified_decay_rate * (1 + 1e-6));
+  EXPECT_GE(automatic.certified_decay_rate, c.certified_decay_rate * (1 - 1e-6));
+  // The slack certificate is checked from the P_k, Q, Z and X_j alone.
+  const std::vector<Eigen::MatrixXd>& V = problem.model.a().matrices();
+  const PolyaCheck again = CheckPolyaCertificate(V, 1, automatic.P, 0, 0.0, {}, &automatic.rate_slack);
+  EXPECT_TRUE(again.passed);
+  // A slack that no longer bounds the rate term fails: Q moved by 10 I, so
+  // that X_j >= +-(P_j - Q) misses by about 10 for every j.
+  SimplexRateSlack broken = automatic.rate_slack;
+  for (Eigen::MatrixXd& q : broken.Q) q += 10.0 * Eigen::MatrixXd::Identity(q.rows(), q.cols());
+  EXPECT_FALSE(CheckPolyaCertificate(V, 1, automatic.P, 0, 0.0, {}, &broken).passed);
+}
+
+TEST(SimplexLyapunovTest, TooManyPolyaConditionsAreRefusedWithTheCount) {
+  const LpvProblem problem = LoadProblemFile(std::string(LPV_SOURCE_DIR) + "/tests/data/poly20.json");
+  const auto solver = std::shared_ptr<LmiSolver>(MakeIpoptSolver());
+  CertifyOptions o;
+  o.lyapunov = LyapunovClass::Parse("poly:3");
+  // poly:3 on 20 vertices: 1771 matrices P_k (129361 scalars).
+  try {
+    CertifyModel(problem.model, *solver, o);
+    ADD_FAILURE() << "no refusal";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("129361 decision scalars"), std::string::npos) << e.what();
+  }
+  // Forcing the enumeration of the 184756 rate vertices: 38.8 million
+  // coefficient conditions.
+  o.lyapunov = LyapunovClass::Parse("affine");
+  o.simplex_rate_term = CertifyOptions::SimplexRateTerm::kVertices;
+  try {
+    CertifyModel(problem.model, *solver, o);
+    ADD_FAILURE() << "no refusal";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("coefficient conditions"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("constant class"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace lpv
