@@ -15,6 +15,7 @@
 #include "lpv/analysis/symmetric_eigen.h"
 #include "lpv/analysis/sample_points.h"
 #include "lpv/analysis/simplex_lyapunov.h"
+#include "lpv/core/internal/json_text.h"
 #include "lpv/core/build_info.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
@@ -64,7 +65,7 @@ RateBound RateFrom(const nlohmann::json& j, const std::string& source) {
   if (j.is_array() && j.size() == 2 && j[0].is_number() && j[1].is_number()) {
     return RateBound::Interval(j[0].get<double>(), j[1].get<double>());
   }
-  ThrowInputError(source, "parameters[].rate", "expected \"unbounded\", 0 or [lo, hi]", j.dump());
+  ThrowInputError(source, "parameters[].rate", "expected \"unbounded\", 0 or [lo, hi]", internal::QuoteJson(j));
 }
 
 Eigen::MatrixXd MatrixFrom(const nlohmann::json& j, const std::string& source, const std::string& field) {
@@ -172,7 +173,7 @@ EvidencePackage ReadEvidence(const std::string& dir) {
   const std::string path = (fs::path(dir) / kDocument).string();
   EvidencePackage package;
   try {
-    package.document = nlohmann::json::parse(ReadInputFile(path, "evidence document"));
+    package.document = internal::ParseJsonText(ReadInputFile(path, "evidence document"), path);
   } catch (const nlohmann::json::exception& e) {
     ThrowInputError(path, "", std::string("invalid JSON: ") + e.what());
   }

@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
 #include "lpv/model/problem_file.h"
@@ -21,14 +22,14 @@ using Json = nlohmann::json;
 
 void AllowKeys(const Json& object, const std::set<std::string>& allowed, const std::string& source,
                const std::string& field) {
-  if (!object.is_object()) ThrowInputError(source, field, "must be an object", object.dump());
+  if (!object.is_object()) ThrowInputError(source, field, "must be an object", internal::QuoteJson(object));
   for (const auto& [key, value] : object.items()) {
     if (allowed.count(key) == 0) ThrowInputError(source, field.empty() ? key : field + "." + key, "unknown key");
   }
 }
 
 double Finite(const Json& v, const std::string& source, const std::string& field) {
-  if (!v.is_number() || !std::isfinite(v.get<double>())) ThrowInputError(source, field, "must be a finite number", v.dump());
+  if (!v.is_number() || !std::isfinite(v.get<double>())) ThrowInputError(source, field, "must be a finite number", internal::QuoteJson(v));
   return v.get<double>();
 }
 
@@ -38,9 +39,9 @@ std::pair<double, double> Range(const Json& v, const std::string& source, const 
     const double x = Finite(v, source, field);
     return {x, x};
   }
-  if (!v.is_array() || v.size() != 2) ThrowInputError(source, field, "must be a number or [lo, hi]", v.dump());
+  if (!v.is_array() || v.size() != 2) ThrowInputError(source, field, "must be a number or [lo, hi]", internal::QuoteJson(v));
   const double lo = Finite(v[0], source, field + "[0]"), hi = Finite(v[1], source, field + "[1]");
-  if (lo > hi) ThrowInputError(source, field, "lo must be <= hi", v.dump());
+  if (lo > hi) ThrowInputError(source, field, "lo must be <= hi", internal::QuoteJson(v));
   return {lo, hi};
 }
 
@@ -184,7 +185,7 @@ void ParseModelScenario(const Json& doc, const std::string& source, const std::s
     const double v = Finite(doc.at("tracked_state"), source, "tracked_state");
     if (v < 0 || v != std::floor(v) || v >= static_cast<double>(n)) {
       ThrowInputError(source, "tracked_state", "must be a state index in 0.." + std::to_string(n - 1),
-                      doc.at("tracked_state").dump());
+                      internal::QuoteJson(doc.at("tracked_state")));
     }
     c->tracked_state = static_cast<std::size_t>(v);
   }
@@ -242,12 +243,7 @@ std::uint64_t RunSeed(std::uint64_t seed, std::size_t index) {
 }
 
 Campaign ParseCampaign(const std::string& text, const std::string& source, const std::string& base_dir) {
-  Json doc;
-  try {
-    doc = Json::parse(text);
-  } catch (const Json::exception& e) {
-    ThrowInputError(source, "", std::string("not valid JSON: ") + e.what());
-  }
+  const Json doc = internal::ParseOrderedJsonText(text, source);
   AllowKeys(doc, {"format", "name", "scenario", "nodes", "dt", "duration", "integrator", "rtol", "atol", "seed",
                   "recovery_tolerance", "criteria", "transitions", "monte_carlo", "faults", "description", "model",
                   "table", "tracked_state", "control_limit", "conditioner"},
@@ -424,7 +420,7 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
           ThrowInputError(source, field + ".state", "is for the sensor faults position_bias and rate_sensor_stuck only");
         }
         const double v = Finite(list[k].at("state"), source, field + ".state");
-        if (v < 0 || v != std::floor(v)) ThrowInputError(source, field + ".state", "must be a state index", list[k].at("state").dump());
+        if (v < 0 || v != std::floor(v)) ThrowInputError(source, field + ".state", "must be a state index", internal::QuoteJson(list[k].at("state")));
         f.state = v < static_cast<double>(n_states) ? static_cast<std::size_t>(v) : n_states;
       }
       if (sensor_fault && f.state >= n_states) {

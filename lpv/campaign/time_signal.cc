@@ -1,3 +1,4 @@
+#include "lpv/core/internal/json_text.h"
 #include "lpv/campaign/time_signal.h"
 
 #include <algorithm>
@@ -21,7 +22,7 @@ double Number(const nlohmann::json& spec, const char* key, const std::string& so
     ThrowInputError(source, field + "." + key, "is required");
   }
   const nlohmann::json& v = spec.at(key);
-  if (!v.is_number() || !std::isfinite(v.get<double>())) ThrowInputError(source, field + "." + key, "must be a finite number", v.dump());
+  if (!v.is_number() || !std::isfinite(v.get<double>())) ThrowInputError(source, field + "." + key, "must be a finite number", internal::QuoteJson(v));
   return v.get<double>();
 }
 
@@ -49,11 +50,11 @@ TimeSignal TimeSignal::Parse(const nlohmann::json& spec, const std::string& sour
                              std::uint64_t seed) {
   if (spec.is_number()) {
     const double v = spec.get<double>();
-    if (!std::isfinite(v)) ThrowInputError(source, field, "must be finite", spec.dump());
+    if (!std::isfinite(v)) ThrowInputError(source, field, "must be finite", internal::QuoteJson(spec));
     return Constant(v);
   }
   if (!spec.is_object() || !spec.contains("type") || !spec.at("type").is_string()) {
-    ThrowInputError(source, field, "a signal is a number or an object with a \"type\"", spec.dump());
+    ThrowInputError(source, field, "a signal is a number or an object with a \"type\"", internal::QuoteJson(spec));
   }
   const std::string type = spec.at("type").get<std::string>();
   TimeSignal s;

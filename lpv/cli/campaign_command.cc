@@ -17,6 +17,7 @@
 #include "lpv/campaign/campaign_runner.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
+#include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
 
@@ -75,7 +76,7 @@ int RunCampaignCommand(const Args& args) {
     std::vector<std::string> sources(parsed.positional().begin() + 1, parsed.positional().end());
     for (const std::string& path : sources) {
       try {
-        docs.push_back(nlohmann::json::parse(ReadInputFile(path, "campaign results")));
+        docs.push_back(internal::ParseJsonText(ReadInputFile(path, "campaign results"), path));
       } catch (const nlohmann::json::exception& e) {
         ThrowInputError(path, "", std::string("not valid JSON: ") + e.what());
       }

@@ -38,7 +38,7 @@ constexpr const char* kUsage =
     "       [--rate-term auto|vertices|slack] [--max-scalars M] "
     "       [--table TABLE.json] "
     "       [--evidence DIR] [--json]\n"
-    "       lpv certify lesson [--nodes 0,0.5,1] [--rate 0.9] [--no-search] [same options]";
+    "       lpv certify lesson [--nodes 0,0.5,1 | --table T.json] [--rate 0.9] [--no-search] [same options]";
 
 }  // namespace
 

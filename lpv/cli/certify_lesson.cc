@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include "lpv/analysis/certify.h"
 #include "lpv/analysis/certify_json.h"
 #include "lpv/analysis/closed_loop.h"
+#include "lpv/core/error.h"
 #include "lpv/analysis/evidence.h"
 #include "lpv/analysis/search.h"
 #include "lpv/analysis/table_certification.h"
@@ -69,7 +71,19 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
   }
   const bool search = !parsed.Flag("--no-search");
 
-  const GainTable table = lesson::MakeLessonGainTable(nodes);
+  // The lesson's pole-placement table at the nodes, or a table of the
+  // user's over the same plant (as `lpv simulate lesson --table`).
+  std::optional<GainTable> given;
+  if (auto path = parsed.Text("--table")) {
+    if (parsed.Has("--nodes")) throw UsageError{"--nodes and --table exclude each other (the table has its nodes)"};
+    given = GainTable::Load(*path);
+    if (given->grid().dims() != 1 || given->nodes().front().K.rows() != 1 || given->nodes().front().K.cols() != 2) {
+      ThrowInputError(*path, "grid", "the lesson's plant needs a table over one parameter (rho) with a 1 x 2 K");
+    }
+    nodes = given->grid().axis(0).points;
+    lesson::ValidateLessonNodes(nodes, *path);
+  }
+  const GainTable table = given ? *given : lesson::MakeLessonGainTable(nodes);
   const MatrixFunctionPtr A = lesson::LessonStateMatrix();
   const MatrixFunctionPtr B = lesson::LessonInputMatrix();
   const MatrixFunctionPtr K = GainFunction(table);

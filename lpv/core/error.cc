@@ -12,7 +12,15 @@ std::string InputErrorMessage(const std::string& source, const std::string& fiel
   std::string message = source.empty() ? std::string("input") : source;
   if (!field.empty()) message += ": " + field;
   message += ": " + problem;
-  if (!value.empty()) message += " (got " + value + ")";
+  // What a message quotes is bounded: a value may be a whole document.
+  constexpr std::size_t kMaxQuoted = 200;
+  if (!value.empty()) {
+    message += " (got " +
+               (value.size() > kMaxQuoted
+                    ? value.substr(0, kMaxQuoted) + "... (" + std::to_string(value.size()) + " characters)"
+                    : value) +
+               ")";
+  }
   return message;
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "lpv/analysis/expression_function.h"
+#include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
 #include "lpv/model/problem_file.h"
@@ -109,16 +110,13 @@ class JacobianAtOrigin final : public MatrixFunction {
 };
 
 Json Parse(const std::string& text, const std::string& source) {
-  try {
-    return Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    ThrowInputError(source, "", std::string("not valid JSON: ") + e.what());
-  }
+  return internal::ParseOrderedJsonText(text, source);
 }
 
 }  // namespace
 
 bool IsNonlinearProblemText(const std::string& json_text) {
+  if (internal::JsonDepth(json_text) > internal::kMaxJsonDepth) return false;
   const Json doc = Json::parse(json_text, nullptr, false);
   return doc.is_object() && doc.contains("format") && doc["format"].is_string() &&
          doc["format"].get<std::string>() == kFormat;
@@ -192,7 +190,7 @@ NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::
       const std::string field = "constants." + name;
       if (name.empty()) ThrowInputError(source, "constants", "empty name");
       if (!value.is_number() || !std::isfinite(value.get<double>())) {
-        ThrowInputError(source, field, "must be a finite number", value.dump());
+        ThrowInputError(source, field, "must be a finite number", internal::QuoteJson(value));
       }
       if (!names.insert(name).second) ThrowInputError(source, field, "duplicate name (of a state, parameter or input)");
       p.constant_names.push_back(name);

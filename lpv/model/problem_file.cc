@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
 #include "lpv/core/internal/json_keys.h"
@@ -95,6 +96,7 @@ std::string StripExceptionPrefix(const std::string& what) {
 }
 
 Json ParseJson(const std::string& text, const std::string& source) {
+  internal::CheckJsonDepth(text, source);
   PathTracker tracker(source);
   Json::parser_callback_t callback = [&tracker](int /*depth*/, nlohmann::json::parse_event_t event,
                                                 Json& parsed) {
@@ -125,7 +127,7 @@ Json ParseJson(const std::string& text, const std::string& source) {
 // ---------------------------------------------------------------------------
 
 std::string Describe(const Json& j) {
-  std::string text = j.is_string() ? "\"" + j.get<std::string>() + "\"" : j.dump();
+  std::string text = j.is_string() ? "\"" + j.get<std::string>() + "\"" : internal::QuoteJson(j, 200);
   constexpr std::size_t kMax = 60;
   if (text.size() > kMax) text = text.substr(0, kMax) + "...";
   return text;

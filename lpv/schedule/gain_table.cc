@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
 #include "lpv/core/internal/json_keys.h"
@@ -268,12 +269,7 @@ std::string GainTable::ToJson() const {
 }
 
 GainTable GainTable::FromJson(const std::string& text, const std::string& source) {
-  Json document;
-  try {
-    document = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    ThrowInputError(source, "(document)", "invalid JSON", e.what());
-  }
+  const Json document = internal::ParseOrderedJsonText(text, source);
   if (!document.is_object()) {
     ThrowInputError(source, "(document)", "expected a JSON object", document.type_name());
   }
@@ -290,7 +286,7 @@ GainTable GainTable::FromJson(const std::string& text, const std::string& source
   std::string name = String(document, "name", source, "");
   const Json& version_json = Member(document, "version", source, "");
   if (!version_json.is_number_integer()) {
-    ThrowInputError(source, "version", "expected an integer", version_json.dump());
+    ThrowInputError(source, "version", "expected an integer", internal::QuoteJson(version_json));
   }
   const auto version_value = version_json.get<std::int64_t>();
   if (version_value < 1 || version_value > std::numeric_limits<int>::max()) {

@@ -6,6 +6,9 @@
 // both LMI backends; `lpv certify lesson --json` reports the same.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "lpv/analysis/certify.h"
@@ -77,6 +80,34 @@ TEST(LessonCertificationTest, LoopMarginsAtTheNodes) {
     EXPECT_NEAR(p.margins[0].phase_margin_deg, 180.0 + std::arg(L) * 180.0 / 3.14159265358979323846, 1e-6);
   }
   EXPECT_GT(m.min_phase_margin_deg, 60.0);
+}
+
+// `lpv certify lesson --table T` certifies the lesson's plant with a table
+// of the user's (it was silently ignored): the lesson's own table written to
+// a file gives the same verdict and margin as --nodes; a table of another
+// shape, or --nodes with --table, is refused (exit 2); and the deep file of
+// the defect report is refused, not a crash.
+TEST(LessonCertificationTest, CommandTakesAUserTable) {
+  const std::string path = testing_support::ScratchPath("lesson_table.json");
+  MakeLessonGainTable({0.0, 0.5, 1.0}).Save(path);
+  const auto with_table = testing_support::RunLpv("certify lesson --table " + path + " --no-search --lyapunov constant --json");
+  const auto with_nodes = testing_support::RunLpv("certify lesson --nodes 0,0.5,1 --no-search --lyapunov constant --json");
+  ASSERT_EQ(with_table.status, 0) << with_table.err;
+  ASSERT_EQ(with_nodes.status, 0) << with_nodes.err;
+  const nlohmann::json a = nlohmann::json::parse(with_table.out), b = nlohmann::json::parse(with_nodes.out);
+  EXPECT_EQ(a["verdict"], b["verdict"]);
+  EXPECT_EQ(a["margin"], b["margin"]);
+  EXPECT_EQ(testing_support::RunLpv("certify lesson --table " + path + " --nodes 0,1").status, 2);
+  EXPECT_EQ(testing_support::RunLpv("certify lesson --table " + testing_support::ProblemPath("gridded_pitch_axis_table.json")).status, 2);
+  std::remove(path.c_str());
+  const std::string deep = testing_support::ScratchPath("deep.json");
+  std::ofstream(deep) << std::string(100000, '[') << std::string(100000, ']');
+  for (const char* command : {"validate ", "certify ", "certify lesson --table "}) {
+    const auto r = testing_support::RunLpv(std::string(command) + deep);
+    EXPECT_EQ(r.status, 2) << command << r.err;
+    EXPECT_NE(r.err.find("nested deeper than 64"), std::string::npos) << command << r.err;
+  }
+  std::remove(deep.c_str());
 }
 
 TEST(LessonCertificationTest, CommandReportsEachClass) {
