@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -389,8 +390,10 @@ CertifyReport CertifyPolytopeConstant(const std::vector<Eigen::MatrixXd>& vertic
 
 }  // namespace
 
-CertifyReport Certify(const MatrixFunction& A, const ParameterSet& parameters, LmiSolver& solver,
-                      const CertifyOptions& options, bool vertex_convexity) {
+namespace {
+
+CertifyReport CertifyOneClass(const MatrixFunction& A, const ParameterSet& parameters, LmiSolver& solver,
+                              const CertifyOptions& options, bool vertex_convexity) {
   CheckCommon(options);
   const std::size_t d = parameters.size();
   if (A.dims() != d) {
@@ -417,7 +420,7 @@ CertifyReport Certify(const MatrixFunction& A, const ParameterSet& parameters, L
   return report;
 }
 
-CertifyReport CertifyModel(const LpvModel& model, LmiSolver& solver, const CertifyOptions& options) {
+CertifyReport CertifyModelOneClass(const LpvModel& model, LmiSolver& solver, const CertifyOptions& options) {
   CheckCommon(options);
   const ParameterMatrix& a = model.a();
   if (model.scheduling() == LpvModel::Scheduling::kSimplex) {
@@ -436,7 +439,65 @@ CertifyReport CertifyModel(const LpvModel& model, LmiSolver& solver, const Certi
   }
   if (options.box_conditions == CertifyOptions::BoxConditions::kPolya) return CertifyBoxPolya(model, solver, options);
   const MatrixFunctionPtr A = MakeFunction(a, model.parameters().size());
-  return Certify(*A, model.parameters(), solver, options, IsMultiAffine(a));
+  return CertifyOneClass(*A, model.parameters(), solver, options, IsMultiAffine(a));
+}
+
+}  // namespace
+
+std::optional<LyapunovClass> PoorerClass(const LyapunovClass& c) {
+  switch (c.kind) {
+    case LyapunovClass::Kind::kConstant:
+      return std::nullopt;
+    case LyapunovClass::Kind::kAffine:
+    case LyapunovClass::Kind::kBasis:
+      return LyapunovClass::Parse("constant");
+    case LyapunovClass::Kind::kPolynomial:
+      if (c.degree <= 1) return LyapunovClass::Parse("constant");
+      if (c.degree == 2) return LyapunovClass::Parse("affine");
+      return LyapunovClass::Parse("poly:" + std::to_string(c.degree - 1));
+  }
+  return std::nullopt;
+}
+
+CertifyReport CertifyNested(const std::function<CertifyReport(const CertifyOptions&)>& certify,
+                            const CertifyOptions& options) {
+  CertifyReport report = certify(options);
+  const std::optional<LyapunovClass> poorer = options.nested_classes ? PoorerClass(options.lyapunov) : std::nullopt;
+  if (!poorer) return report;
+  CertifyOptions base_options = options;
+  base_options.lyapunov = *poorer;
+  base_options.solve.warm_start = nullptr;
+  CertifyReport base = CertifyNested(certify, base_options);
+  const bool better = base.verdict == Verdict::kFeasible &&
+                      (report.verdict != Verdict::kFeasible || base.certified_decay_rate > report.certified_decay_rate);
+  if (!better) {
+    report.solves += base.solves;
+    report.solve_seconds += base.solve_seconds;
+    return report;
+  }
+  // The poorer class's certificate is one of this class too (its P with the
+  // other terms 0): reported as the class's, with its own basis.
+  base.solves += report.solves;
+  base.solve_seconds += report.solve_seconds;
+  base.lyapunov = options.lyapunov;
+  base.method += " (nested in " + options.lyapunov.ToString() + ": it certifies " +
+                 (report.verdict == Verdict::kFeasible
+                      ? "a higher decay rate than the " + options.lyapunov.ToString() + " P found, " +
+                            FormatNumber(report.certified_decay_rate) + " 1/s"
+                      : std::string("where the ") + options.lyapunov.ToString() + " P found does not") +
+                 ")";
+  RewriteCertifySummary(options, &base);
+  return base;
+}
+
+CertifyReport Certify(const MatrixFunction& A, const ParameterSet& parameters, LmiSolver& solver,
+                      const CertifyOptions& options, bool vertex_convexity) {
+  return CertifyNested(
+      [&](const CertifyOptions& o) { return CertifyOneClass(A, parameters, solver, o, vertex_convexity); }, options);
+}
+
+CertifyReport CertifyModel(const LpvModel& model, LmiSolver& solver, const CertifyOptions& options) {
+  return CertifyNested([&](const CertifyOptions& o) { return CertifyModelOneClass(model, solver, o); }, options);
 }
 
 VertexCheck CheckAtVertices(const MatrixFunction& A, const std::vector<Eigen::VectorXd>& vertices,

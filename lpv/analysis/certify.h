@@ -49,7 +49,9 @@
 #define LPV_ANALYSIS_CERTIFY_H_
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -116,6 +118,13 @@ struct CertifyOptions {
   /// alternatives); a constant A of any size is decided by the Lyapunov
   /// equation instead.
   long max_lmi_scalars = kDefaultMaxLmiScalars;
+  /// Certify and CertifyModel also certify the next poorer class
+  /// (PoorerClass: poly:G -> poly:G-1 -> affine -> constant, basis ->
+  /// constant), recursively, and report its certificate when it certifies a
+  /// higher decay rate (or where the class's own does not): its P is one of
+  /// this class too, so a richer class never reports a worse certified
+  /// figure than a poorer one. Off: the class alone (for comparisons).
+  bool nested_classes = true;
   /// Polya order d >= 0: of a parameter-dependent P on a polytope
   /// (simplex_lyapunov.h), or the degree elevation of the box conditions
   /// (box_polya.h) when box_conditions is kPolya; otherwise unused.
@@ -251,6 +260,18 @@ struct CertifyReport {
   std::string solver;
   std::string summary;  ///< one line
 };
+
+/// The class whose functions a class contains, one step down
+/// (poly:G -> poly:G-1 (G > 2), poly:2 -> affine, affine, poly:1 and basis
+/// -> constant); none for the constant class.
+std::optional<LyapunovClass> PoorerClass(const LyapunovClass& c);
+
+/// `certify` for options' class and, with options.nested_classes, for the
+/// poorer classes (recursively): the report with the highest certified decay
+/// rate, named as the requested class (its basis and method say which P it
+/// is). Solve counts and times add up.
+CertifyReport CertifyNested(const std::function<CertifyReport(const CertifyOptions&)>& certify,
+                            const CertifyOptions& options);
 
 /// Certifies A over the box of `parameters` (A.dims() == parameters.size()),
 /// with rates from `parameters`. `vertex_convexity`: the caller asserts that

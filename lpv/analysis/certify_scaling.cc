@@ -121,6 +121,30 @@ void FinishCertifyReport(const ProblemScaling& scaling, const CertifyOptions& op
   const double resolution = options.verdict.min_certified_radius;
   r->scaling = scaling;
   r->condition_ratio = std::numeric_limits<double>::quiet_NaN();
+  // A verified P above the normalisation P <= I (the feasibility form's
+  // P >= I) is divided by its largest eigenvalue over the set, so that every
+  // report has lambda_max(P) <= 1: P, the margin and p_min scale together
+  // (the bounds rounded down, so that they stay rigorous), the decay rate and
+  // the condition ratio do not change. The margin form's P (lambda_max at 1
+  // up to the solver's tolerance) is left as it is.
+  if (r->verdict == Verdict::kFeasible && r->p_max > 1.0 + 1e-6 && std::isfinite(r->p_max)) {
+    const double factor = 1.0 / r->p_max;
+    auto down = [](double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); };
+    {
+      for (Eigen::MatrixXd& p : r->P) p *= factor;
+      for (Eigen::MatrixXd& q : r->rate_slack.Q) q *= factor;
+      for (Eigen::MatrixXd& z : r->rate_slack.Z) z *= factor;
+      for (auto& xj : r->rate_slack.X) {
+        for (Eigen::MatrixXd& x : xj) x *= factor;
+      }
+      r->margin = down(r->margin * factor);
+      r->p_min = down(r->p_min * factor);
+      r->p_max = 1.0;
+      r->whole_set.margin = down(r->whole_set.margin * factor);
+      r->whole_set.p_min = down(r->whole_set.p_min * factor);
+      r->whole_set.p_max = 1.0;
+    }
+  }
   // The figures of a verified P, in the scaled problem: margin and the decay
   // rate there are in units of sigma.
   if (r->verdict == Verdict::kFeasible) {
@@ -174,6 +198,10 @@ void FinishCertifyReport(const ProblemScaling& scaling, const CertifyOptions& op
     }
   }
   WriteSummary(*r, resolution, r);
+}
+
+void RewriteCertifySummary(const CertifyOptions& options, CertifyReport* report) {
+  WriteSummary(*report, options.verdict.min_certified_radius, report);
 }
 
 }  // namespace lpv

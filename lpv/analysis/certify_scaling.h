@@ -5,6 +5,9 @@
 //  - classifies a verified P by its condition ratio against the resolution
 //    of the infeasibility certificates (feasible, or unknown and marginal;
 //    certify.h's file comment);
+//  - divides a verified P whose largest eigenvalue over the set is above 1
+//    (the feasibility form's P >= I) by it, with the margin, so that every
+//    report has P <= I and comparable margins;
 //  - converts the report to the original problem: P_k = D^{-1} P_n,k D^{-1},
 //    rates, margins and decay rates times sigma, frozen modes times sigma;
 //  - writes the one-line summary, led by the certified decay rate.
@@ -43,6 +46,10 @@ double LyapunovScalarNorm(const std::vector<Eigen::MatrixXd>& P);
 /// the caller's (unscaled). Sets condition_ratio and marginal, converts the
 /// figures and writes report->summary.
 void FinishCertifyReport(const ProblemScaling& scaling, const CertifyOptions& options, CertifyReport* report);
+
+/// Writes report->summary again from its fields (after they changed, e.g.
+/// when a nested class's certificate is reported).
+void RewriteCertifySummary(const CertifyOptions& options, CertifyReport* report);
 
 }  // namespace lpv
 

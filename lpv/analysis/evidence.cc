@@ -390,7 +390,8 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
     check.passed = w.outcome == WholeSetCheck::Outcome::kCertified;
     check.margin = sigma * w.margin;
     check.cells = w.cells;
-    s << " over the whole box: " << w.summary;
+    s << " over the whole box: " << WholeSetOutcomeName(w.outcome) << ", " << w.cells << " cells, margin >= "
+      << FormatNumber(check.margin) << " (in the recorded units), P >= " << FormatNumber(w.p_min) << " I";
   } else if (package.guarantee == polya && system.polytope) {
     std::vector<Eigen::MatrixXd> vertices;
     for (const Eigen::VectorXd& e : SimplexVertices(d)) vertices.push_back(A.Evaluate(e));

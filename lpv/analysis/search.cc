@@ -148,6 +148,7 @@ SearchResult BracketSearch(const std::function<CertifyReport(double)>& certify, 
     ++result.evaluations;
     result.solves += report.solves;
     const bool ok = report.verdict == Verdict::kFeasible;
+
     if (ok) {
       if (!result.has_certified || v > result.certified) {
         result.has_certified = true;
@@ -161,6 +162,14 @@ SearchResult BracketSearch(const std::function<CertifyReport(double)>& certify, 
         result.not_certified = v;
       }
       if (!have_best) result.best = std::move(report);
+    }
+    if (options.progress) {
+      std::ostringstream line;
+      line << "search: evaluation " << result.evaluations << " at " << Format(v) << ": "
+           << (ok ? "certified" : "not certified") << " (" << Format(e.seconds) << " s); bracket ["
+           << (result.has_certified ? Format(result.certified) : "none") << ", "
+           << (result.has_not_certified ? Format(result.not_certified) : "not reached") << "]";
+      options.progress(line.str());
     }
     return ok;
   };

@@ -23,6 +23,7 @@
 
 #include "lpv/analysis/certify.h"
 #include "lpv/analysis/matrix_function.h"
+#include "lpv/core/progress.h"
 #include "lpv/model/lpv_model.h"
 
 namespace lpv {
@@ -59,6 +60,9 @@ struct SearchOptions {
   /// Used for rate and decay searches, whose samples stay put; not for range
   /// searches (their samples move with the range).
   bool warm_start = true;
+  /// Receives a line per certification ("search rate: 3 evaluations, 0.5
+  /// feasible, bracket [0.5, 1]"); empty: silent.
+  ProgressSink progress;
   /// Throws InputError (source "search options") for invalid values.
   void Check() const;
 };

@@ -31,7 +31,8 @@ std::vector<CampaignResult> RunCampaign(const Campaign& campaign, const Campaign
                             : campaign.table;
   std::vector<CampaignResult> results(mine.size());
   std::atomic<std::size_t> next{0};
-  std::mutex error_mutex;
+  std::mutex error_mutex, progress_mutex;
+  std::size_t done = 0, failed = 0;
   std::exception_ptr error;
   auto worker = [&]() {
     try {
@@ -47,6 +48,15 @@ std::vector<CampaignResult> RunCampaign(const Campaign& campaign, const Campaign
       for (std::size_t k = next++; k < mine.size(); k = next++) {
         results[k] = lesson ? lesson::RunLessonCampaign(campaign, *mine[k], table, *integrator)
                             : RunModelCampaign(campaign, *mine[k], *integrator);
+        if (options.progress) {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          ++done;
+          failed += results[k].passed ? 0 : 1;
+          if (done == mine.size() || done * 20 / mine.size() != (done - 1) * 20 / mine.size()) {
+            options.progress("campaign: " + std::to_string(done) + " of " + std::to_string(mine.size()) + " runs, " +
+                             std::to_string(failed) + " failed");
+          }
+        }
       }
     } catch (...) {
       const std::lock_guard<std::mutex> lock(error_mutex);

@@ -15,6 +15,7 @@
 
 #include "lpv/campaign/campaign.h"
 #include "lpv/campaign/campaign_result.h"
+#include "lpv/core/progress.h"
 
 namespace lpv {
 
@@ -22,6 +23,9 @@ struct CampaignRunOptions {
   std::size_t threads = 1;  ///< >= 1
   std::size_t shard = 0;    ///< < shards
   std::size_t shards = 1;   ///< >= 1
+  /// Receives a line about every 5 % of the shard's runs ("campaign: 120 of
+  /// 500 runs, 3 failed"), from the workers under a lock; empty: silent.
+  ProgressSink progress;
 };
 
 /// Runs the shard's runs of `campaign` (the lesson's loop or a model's). Throws

@@ -17,6 +17,7 @@
 #include "lpv/campaign/campaign_runner.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
+#include "lpv/cli/output_path.h"
 #include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
@@ -26,7 +27,7 @@ namespace lpv::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: lpv campaign FILE [--threads N] [--shard i/N] [--out RESULTS.json] [--csv FILE] [--json]\n"
+    "usage: lpv campaign FILE [--threads N] [--shard i/N] [--out RESULTS.json] [--csv FILE] [--quiet] [--json]\n"
     "       lpv campaign merge RESULTS.json... [--out FILE] [--csv FILE] [--json]";
 
 void WriteJson(const std::string& path, const nlohmann::json& doc) {
@@ -67,7 +68,8 @@ int Report(const ParsedOptions& parsed, const std::string& name, const std::vect
 }  // namespace
 
 int RunCampaignCommand(const Args& args) {
-  const ParsedOptions parsed(args, {"--json"}, {"--threads", "--shard", "--out", "--csv"}, kUsage);
+  const ParsedOptions parsed(args, {"--json", "--quiet"}, {"--threads", "--shard", "--out", "--csv"}, kUsage);
+  CheckOutputOptions(parsed, {"--out", "--csv"});
   if (parsed.positional().empty()) throw UsageError{std::string(kUsage)};
   if (parsed.positional()[0] == "merge") {
     if (parsed.positional().size() < 2) throw UsageError{"merge needs at least one results file\n" + std::string(kUsage)};
@@ -91,6 +93,7 @@ int RunCampaignCommand(const Args& args) {
   }
   parsed.RequirePositional(1, "FILE");
   CampaignRunOptions options;
+  options.progress = StderrProgress(parsed, "campaign");
   options.threads = static_cast<std::size_t>(
       parsed.Integer("--threads", 1, 256).value_or(std::max(1u, std::thread::hardware_concurrency())));
   if (auto shard = parsed.Text("--shard")) std::tie(options.shard, options.shards) = ParseShard(*shard);

@@ -25,6 +25,7 @@
 #include "lpv/cli/certify_support.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
+#include "lpv/cli/output_path.h"
 #include "lpv/model/problem_file.h"
 #include "lpv/schedule/gain_table.h"
 
@@ -35,7 +36,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: lpv certify FILE [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] "
     "[--condition-bound K] [--solver ipopt|csdp] [--max-cells N] [--polya D] [--whole-set refinement|polya]\n"
-    "       [--rate-term auto|vertices|slack] [--max-scalars M] "
+    "       [--rate-term auto|vertices|slack] [--max-scalars M] [--no-nested] "
     "       [--table TABLE.json] "
     "       [--evidence DIR] [--json]\n"
     "       lpv certify lesson [--nodes 0,0.5,1 | --table T.json] [--rate 0.9] [--no-search] [same options]";
@@ -45,8 +46,9 @@ constexpr const char* kUsage =
 int RunCertify(const Args& args) {
   std::set<std::string> valued = CertifyValuedOptions();
   valued.insert({"--nodes", "--rate", "--table"});
-  const ParsedOptions parsed(args, {"--json", "--no-search"}, valued, kUsage);
+  const ParsedOptions parsed(args, {"--json", "--no-search", "--no-nested"}, valued, kUsage);
   parsed.RequirePositional(1, "FILE");
+  CheckOutputOptions(parsed, {}, {"--evidence"});
   if (parsed.positional()[0] == "lesson") return RunCertifyLesson(parsed, args);
   for (const char* lesson_only : {"--nodes", "--rate", "--no-search"}) {
     if (parsed.Has(lesson_only) || parsed.Flag(lesson_only)) {

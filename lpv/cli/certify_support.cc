@@ -41,6 +41,7 @@ CertifySetup ParseCertifySetup(const ParsedOptions& parsed) {
   if (auto v = parsed.Integer("--max-cells", 1, 100000000)) setup.options.whole_set.max_cells = *v;
   if (auto v = parsed.Integer("--polya", 0, 12)) setup.options.polya_order = static_cast<int>(*v);
   if (auto v = parsed.Integer("--max-scalars", 1, 100000000)) setup.options.max_lmi_scalars = *v;
+  if (parsed.Flag("--no-nested")) setup.options.nested_classes = false;
   if (auto text = parsed.Text("--whole-set")) {
     if (*text == "polya") {
       setup.options.box_conditions = CertifyOptions::BoxConditions::kPolya;

@@ -20,6 +20,7 @@
 #include "lpv/analysis/quadratic_stability.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
+#include "lpv/cli/output_path.h"
 #include "lpv/core/error.h"
 #include "lpv/lmi/sdpa_export.h"
 #include "lpv/model/problem_file.h"
@@ -40,6 +41,7 @@ struct ExportSdpaArgs {
 
 ExportSdpaArgs Parse(const Args& args) {
   const ParsedOptions parsed(args, {"--json"}, {"--decay", "--condition-bound"}, kUsage);
+  if (parsed.positional().size() == 2) CheckOutputPath(parsed.positional()[1], "OUT");
   if (parsed.positional().empty()) throw UsageError{std::string("missing FILE and OUT (") + kUsage + ")"};
   parsed.RequirePositional(2, "OUT");
   ExportSdpaArgs result;

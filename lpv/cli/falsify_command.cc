@@ -39,6 +39,7 @@
 #include "lpv/analysis/closed_loop.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
+#include "lpv/cli/output_path.h"
 #include "lpv/analysis/certify_json.h"
 #include "lpv/falsify/falsifier.h"
 #include "lpv/falsify/nonlinear_falsifier.h"
@@ -59,7 +60,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: lpv falsify FILE|lesson [--table T.json] [--rate NU] [--horizon T] [--waypoints K] [--starts N] [--seed S] "
-    "[--csv FILE] [--json]; lesson and lpv-nonlinear/1 files also [--amplitudes A1,A2,...] [--refine N]";
+    "[--csv FILE] [--quiet] [--json]; lesson and lpv-nonlinear/1 files also [--amplitudes A1,A2,...] [--refine N]";
 
 nlohmann::ordered_json Rows(const Eigen::MatrixXd& m) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -156,12 +157,14 @@ int RunFalsifyNonlinearFile(const ParsedOptions& parsed, const NonlinearProblem&
 }  // namespace
 
 int RunFalsify(const Args& args) {
-  const ParsedOptions parsed(args, {"--json"},
+  const ParsedOptions parsed(args, {"--json", "--quiet"},
                              {"--rate", "--horizon", "--waypoints", "--starts", "--seed", "--csv", "--table", "--amplitudes",
                               "--refine"},
                              kUsage);
   parsed.RequirePositional(1, "FILE or lesson");
+  CheckOutputOptions(parsed, {"--csv"});
   FalsifyOptions options;
+  options.progress = StderrProgress(parsed, "falsify");
   options.rate = parsed.Number("--rate", 0.0, 1e12).value_or(std::numeric_limits<double>::quiet_NaN());
   options.horizon = parsed.Number("--horizon", 0.0, 1e9, true).value_or(0.0);
   options.max_waypoints = static_cast<int>(parsed.Integer("--waypoints", 1, 8).value_or(options.max_waypoints));

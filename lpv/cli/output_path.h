@@ -6,7 +6,11 @@
 #ifndef LPV_CLI_OUTPUT_PATH_H_
 #define LPV_CLI_OUTPUT_PATH_H_
 
+#include <initializer_list>
 #include <string>
+
+#include "lpv/cli/option_parser.h"
+#include "lpv/core/progress.h"
 
 namespace lpv::cli {
 
@@ -16,10 +20,22 @@ namespace lpv::cli {
 /// existing file that is not writable.
 void CheckOutputPath(const std::string& path, const std::string& option);
 
-/// A directory the command will create and fill (an evidence package): it
-/// must not exist, or be an empty directory; its parent must exist and be
-/// writable. Throws InputError otherwise.
+/// A directory the command will create (with missing parents) and fill (an
+/// evidence package): it must not exist, or be an empty directory; its
+/// nearest existing ancestor must be a writable directory. Throws
+/// InputError otherwise.
 void CheckOutputDirectory(const std::string& path, const std::string& option);
+
+/// CheckOutputPath for each of the `files` options and CheckOutputDirectory
+/// for each of the `directories` options that `parsed` has: a command calls
+/// it before it starts its work.
+void CheckOutputOptions(const ParsedOptions& parsed, std::initializer_list<const char*> files,
+                        std::initializer_list<const char*> directories = {});
+
+/// The progress sink of a long command: lines on standard error prefixed by
+/// "lpv <command>: ", or silent with --quiet (standard output stays the
+/// report or its JSON).
+ProgressSink StderrProgress(const ParsedOptions& parsed, const std::string& command);
 
 }  // namespace lpv::cli
 

@@ -25,6 +25,7 @@
 #include "lpv/cli/commands.h"
 #include "lpv/cli/number_parsing.h"
 #include "lpv/cli/option_parser.h"
+#include "lpv/cli/output_path.h"
 #include "lpv/core/error.h"
 #include "lpv/falsify/rate_brackets.h"
 #include "lpv/model/problem_file.h"
@@ -38,7 +39,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: lpv rates FILE|lesson [--table T.json] [--classes 'C1;C2;...'] [--nodes 0,0.5,1] [--tol T] [--solver ipopt|csdp] "
-    "[--csv FILE] [--json]";
+    "[--csv FILE] [--quiet] [--json]";
 
 std::vector<LyapunovClass> ParseClasses(const std::string& text) {
   std::vector<LyapunovClass> out;
@@ -74,9 +75,12 @@ void WriteHistory(const std::string& path, const RateBracketReport& r) {
 }  // namespace
 
 int RunRates(const Args& args) {
-  const ParsedOptions parsed(args, {"--json"}, {"--classes", "--nodes", "--tol", "--solver", "--csv", "--table"}, kUsage);
+  const ParsedOptions parsed(args, {"--json", "--quiet"}, {"--classes", "--nodes", "--tol", "--solver", "--csv", "--table"},
+                             kUsage);
   parsed.RequirePositional(1, "FILE or lesson");
+  CheckOutputOptions(parsed, {"--csv"});
   RateBracketOptions options;
+  options.progress = StderrProgress(parsed, "rates");
   if (auto text = parsed.Text("--classes")) options.classes = ParseClasses(*text);
   options.search.tolerance = parsed.Number("--tol", 0.0, 1.0, true).value_or(options.search.tolerance);
   options.tolerance = std::max(options.tolerance, options.search.tolerance);

@@ -19,6 +19,7 @@
 #include "lpv/cli/certify_support.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
+#include "lpv/cli/output_path.h"
 #include "lpv/model/problem_file.h"
 
 namespace lpv::cli {
@@ -26,7 +27,7 @@ namespace lpv::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: lpv search FILE --over rate|rate:NAME|range:NAME|decay [--tol T] "
+    "usage: lpv search FILE --over rate|rate:NAME|range:NAME|decay [--tol T] [--quiet] "
     "[--max-evaluations N] [--no-warm-start] [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] [--condition-bound K] "
     "[--solver ipopt|csdp] [--max-cells N] [--polya D] [--whole-set refinement|polya] [--json]";
 
@@ -36,13 +37,14 @@ int RunSearch(const Args& args) {
   std::set<std::string> valued = CertifyValuedOptions();
   valued.erase("--evidence");  // a search packages nothing: refused, not ignored
   valued.insert({"--over", "--tol", "--max-evaluations"});
-  const ParsedOptions parsed(args, {"--json", "--no-warm-start"}, valued, kUsage);
+  const ParsedOptions parsed(args, {"--json", "--no-warm-start", "--quiet", "--no-nested"}, valued, kUsage);
   parsed.RequirePositional(1, "FILE");
   const std::optional<std::string> over = parsed.Text("--over");
   if (!over) throw UsageError{std::string("missing --over (") + kUsage + ")"};
   const SearchTarget target = SearchTarget::Parse(*over, "command line");
   const CertifySetup setup = ParseCertifySetup(parsed);
   SearchOptions options;
+  options.progress = StderrProgress(parsed, "search");
   options.certify = setup.options;
   if (auto v = parsed.Number("--tol", 0.0, 0.5, true)) options.tolerance = *v;
   if (auto v = parsed.Integer("--max-evaluations", 1, 1000)) options.max_evaluations = static_cast<int>(*v);

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "lpv/cli/commands.h"
+#include "lpv/cli/output_path.h"
 #include "lpv/cli/number_parsing.h"
 #include "lpv/core/error.h"
 #include "lpv/schedule/gain_table.h"
@@ -124,6 +125,7 @@ SimulateArgs Parse(const Args& args) {
     } else if (option == "--csv") {
       if (value->empty()) throw UsageError{"--csv needs a file name"};
       parsed.csv_path = *value;
+      CheckOutputPath(parsed.csv_path, "--csv");
     } else if (option == "--table") {
       parsed.scenario.table = std::make_shared<const GainTable>(GainTable::Load(*value));
     } else if (option == "--rtol") {

@@ -41,6 +41,7 @@
 #include "lpv/cli/certify_support.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
+#include "lpv/cli/output_path.h"
 #include "lpv/core/error.h"
 #include "lpv/model/problem_file.h"
 #include "lpv/synthesis/synthesis.h"
@@ -81,6 +82,7 @@ int RunSynthesize(const Args& args) {
                              {"--lyapunov", "--decay", "--effort", "--table-out", "--solver", "--nodes", "--rate", "--damping",
                               "--max-frequency", "--polya", "--evidence"},
                              kUsage);
+  CheckOutputOptions(parsed, {"--table-out"}, {"--evidence"});
   parsed.RequirePositional(1, "FILE or lesson");
   if (parsed.positional()[0] == "lesson") {
     if (parsed.Flag("--l2")) throw UsageError{"--l2 needs a problem file with the channel w -> z (B, C)\n" + std::string(kUsage)};

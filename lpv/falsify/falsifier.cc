@@ -99,6 +99,29 @@ FalsifyReport Falsify(const MatrixFunction& A, const ScheduleSpace& space, const
   double best_growth = -std::numeric_limits<double>::infinity();
   PeriodicSchedule best;
   bool have = false;
+  // Schedules found at lower rate bounds: admissible here as they are (no
+  // leg faster than it was), so their growth is a candidate whatever the
+  // search below finds; the best of them wins ties, so that the confirmed
+  // growth at this rate is at least theirs.
+  std::vector<PeriodicSchedule> kept;
+  for (const PeriodicSchedule& seed : options.seeds) {
+    PeriodicSchedule here;
+    try {
+      here = PeriodicSchedule::MakeWithLegs(space, seed.waypoints, seed.dwells, seed.legs);
+    } catch (const InputError&) {
+      continue;  // not of this space, or faster than its bounds
+    }
+    if (options.horizon > 0.0 && here.period > 0.5 * options.horizon) continue;
+    const FloquetResult f = FloquetMagnus(A, here, max_step);
+    ++report.evaluations;
+    if (f.ok && f.growth_rate > best_growth) {
+      best_growth = f.growth_rate;
+      best = here;
+      have = true;
+    }
+    kept.push_back(here);
+  }
+
   for (int K = 1; K <= options.max_waypoints; ++K) {
     const ScheduleParametrisation param(space, K, time_scale);
     const auto objective = growth_objective(param, K > 1);
@@ -122,6 +145,22 @@ FalsifyReport Falsify(const MatrixFunction& A, const ScheduleSpace& space, const
         }
       }
       for (int r = 0; r < options.random_starts; ++r) starts.push_back(param.Random(rng));
+    }
+    // The seeds of K waypoints, time-scaled to the rates allowed here (the
+    // same waypoints, dwells shortened in proportion to the legs): local
+    // searches from what destabilised the loop at a lower rate.
+    for (const PeriodicSchedule& seed : kept) {
+      if (static_cast<int>(seed.waypoints.size()) != K) continue;
+      const PeriodicSchedule fast = PeriodicSchedule::Make(space, seed.waypoints, seed.dwells);
+      double slow = 0.0, quick = 0.0;
+      for (std::size_t k = 0; k < seed.legs.size(); ++k) {
+        slow += seed.legs[k];
+        quick += fast.legs[k];
+      }
+      const double factor = slow > 0.0 ? quick / slow : 1.0;
+      std::vector<double> dwells = seed.dwells;
+      for (double& tau : dwells) tau = std::max(tau * factor, 1e-3 * time_scale);
+      starts.push_back(param.Encode(seed.waypoints, dwells));
     }
     if (K == options.max_waypoints && extremes.size() > 2) {
       // Cycles through the extremes in order and in reverse (the
@@ -160,70 +199,115 @@ FalsifyReport Falsify(const MatrixFunction& A, const ScheduleSpace& space, const
         have = true;
       }
     }
+    if (options.progress) {
+      std::ostringstream line;
+      line << "falsify: " << K << " waypoint" << (K == 1 ? "" : "s") << " done, " << report.starts << " starts, "
+           << report.evaluations << " evaluations, best growth "
+           << (have ? FormatNumber(best_growth) : std::string("none")) << " 1/s";
+      options.progress(line.str());
+    }
   }
+
   report.growth_rate_magnus = best_growth;
   if (!have) {
     report.summary = "no admissible schedule was evaluated";
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
   }
-  report.schedule = best;
   // Confirmation with CVODE: the monodromy matrix, then x(t) over the horizon.
-  const FloquetResult confirmed = FloquetCvode(A, best, options.cvode);
-  report.multipliers = confirmed.multipliers;
-  report.growth_rate = confirmed.ok ? confirmed.growth_rate : std::numeric_limits<double>::quiet_NaN();
-  const Eigen::Index n = A.rows();
-  report.horizon = options.horizon > 0.0 ? options.horizon : 10.0 * (best.period > 0.0 ? best.period : time_scale);
-  report.trajectory = best.Corners(report.horizon);
-  Eigen::VectorXd x0 = Eigen::VectorXd::Ones(n);
-  if (confirmed.ok) {
-    Eigen::EigenSolver<Eigen::MatrixXd> eig(confirmed.monodromy);
-    Eigen::Index top = 0;
-    eig.eigenvalues().cwiseAbs().maxCoeff(&top);
-    const Eigen::VectorXcd v = eig.eigenvectors().col(top);
-    x0 = v.real().norm() > 1e-8 ? Eigen::VectorXd(v.real()) : Eigen::VectorXd(v.imag());
-  }
-  x0.normalize();
-  const std::vector<PeriodicSchedule::Segment> pieces = best.SegmentsUntil(report.horizon);
-  std::vector<double> times{0.0};
-  for (const PeriodicSchedule::Segment& s : pieces) times.push_back(s.start + s.duration);
-  OdeSystem system;
-  system.size = static_cast<std::size_t>(n);
-  std::size_t current = 0;
-  system.begin_interval = [&](std::size_t k) { current = k; };
-  system.rhs = [&](double t, const double* x, double* xdot) {
-    Eigen::Map<Eigen::VectorXd>(xdot, n) = A.Evaluate(SegmentPoint(pieces[current], t)) * Eigen::Map<const Eigen::VectorXd>(x, n);
-  };
-  system.jacobian = [&](double t, const double*, double* jac) {
-    Eigen::Map<Eigen::MatrixXd>(jac, n, n) = A.Evaluate(SegmentPoint(pieces[current], t));
-  };
-  const OdeResult sim = SolveOde(system, x0, times, options.cvode);
-  report.states = sim.Table(times);
-  // Over whole periods (|x| oscillates within one when multipliers are complex).
-  double t_end = times[sim.states.size() - 1];
-  std::size_t k_end = sim.states.size() - 1;
-  if (best.period > 0.0) {
-    const double whole = std::floor(t_end / best.period + 1e-9) * best.period;
-    for (std::size_t k = 0; k < sim.states.size(); ++k) {
-      if (std::abs(times[k] - whole) <= 1e-9 * std::max(1.0, whole)) k_end = k;
+  IntegrationStatus sim_status = IntegrationStatus::kSuccess;
+  auto confirm = [&](const PeriodicSchedule& candidate, FloquetResult* confirmed, double* t_end_out) {
+    *confirmed = FloquetCvode(A, candidate, options.cvode);
+    report.schedule = candidate;
+    report.multipliers = confirmed->multipliers;
+    report.growth_rate = confirmed->ok ? confirmed->growth_rate : std::numeric_limits<double>::quiet_NaN();
+    const Eigen::Index n = A.rows();
+    report.horizon = options.horizon > 0.0 ? options.horizon : 10.0 * (candidate.period > 0.0 ? candidate.period : time_scale);
+    report.trajectory = candidate.Corners(report.horizon);
+    Eigen::VectorXd x0 = Eigen::VectorXd::Ones(n);
+    if (confirmed->ok) {
+      Eigen::EigenSolver<Eigen::MatrixXd> eig(confirmed->monodromy);
+      Eigen::Index top = 0;
+      eig.eigenvalues().cwiseAbs().maxCoeff(&top);
+      const Eigen::VectorXcd v = eig.eigenvectors().col(top);
+      x0 = v.real().norm() > 1e-8 ? Eigen::VectorXd(v.real()) : Eigen::VectorXd(v.imag());
     }
-    t_end = times[k_end];
+    x0.normalize();
+    const std::vector<PeriodicSchedule::Segment> pieces = candidate.SegmentsUntil(report.horizon);
+    std::vector<double> times{0.0};
+    for (const PeriodicSchedule::Segment& s : pieces) times.push_back(s.start + s.duration);
+    OdeSystem system;
+    system.size = static_cast<std::size_t>(n);
+    std::size_t current = 0;
+    system.begin_interval = [&](std::size_t k) { current = k; };
+    system.rhs = [&](double t, const double* x, double* xdot) {
+      Eigen::Map<Eigen::VectorXd>(xdot, n) = A.Evaluate(SegmentPoint(pieces[current], t)) * Eigen::Map<const Eigen::VectorXd>(x, n);
+    };
+    system.jacobian = [&](double t, const double*, double* jac) {
+      Eigen::Map<Eigen::MatrixXd>(jac, n, n) = A.Evaluate(SegmentPoint(pieces[current], t));
+    };
+    const OdeResult sim = SolveOde(system, x0, times, options.cvode);
+    report.states = sim.Table(times);
+    // Over whole periods (|x| oscillates within one when multipliers are complex).
+    double t_end = times[sim.states.size() - 1];
+    std::size_t k_end = sim.states.size() - 1;
+    if (candidate.period > 0.0) {
+      const double whole = std::floor(t_end / candidate.period + 1e-9) * candidate.period;
+      for (std::size_t k = 0; k < sim.states.size(); ++k) {
+        if (std::abs(times[k] - whole) <= 1e-9 * std::max(1.0, whole)) k_end = k;
+      }
+      t_end = times[k_end];
+    }
+    report.simulated_growth_rate = t_end > 0.0 ? std::log(sim.states[k_end].norm()) / t_end : 0.0;
+    // Floquet growth from a monodromy computed to rtol is only resolved to
+    // about rtol / period: below that a "positive" growth is rounding.
+    const double resolution = candidate.period > 0.0 ? 100.0 * options.cvode.rtol / candidate.period : 0.0;
+    report.found = confirmed->ok && sim.status == IntegrationStatus::kSuccess &&
+                   report.growth_rate > options.growth_tolerance + resolution && report.simulated_growth_rate > 0.0;
+
+    *t_end_out = t_end;
+    sim_status = sim.status;
+  };
+  FloquetResult confirmed;
+  double t_end = 0.0;
+  confirm(best, &confirmed, &t_end);
+  // A seed found at a lower rate is a destabilising schedule here too: when
+  // the search's best (by the optimiser's estimate) is not confirmed, the
+  // best seed is (its confirmation is the one that succeeded there).
+  if (!report.found && !kept.empty()) {
+    const PeriodicSchedule* top = nullptr;
+    double top_growth = -std::numeric_limits<double>::infinity();
+    for (const PeriodicSchedule& k : kept) {
+      const FloquetResult f = FloquetMagnus(A, k, max_step);
+      if (f.ok && f.growth_rate > top_growth) {
+        top_growth = f.growth_rate;
+        top = &k;
+      }
+    }
+    if (top != nullptr) {
+      const FalsifyReport unconfirmed = report;
+      const FloquetResult unconfirmed_floquet = confirmed;
+      const double unconfirmed_t_end = t_end;
+      const IntegrationStatus unconfirmed_status = sim_status;
+      confirm(*top, &confirmed, &t_end);
+      if (!report.found) {
+        // Neither: report the search's own best.
+        report = unconfirmed;
+        confirmed = unconfirmed_floquet;
+        t_end = unconfirmed_t_end;
+        sim_status = unconfirmed_status;
+      }
+    }
   }
-  report.simulated_growth_rate = t_end > 0.0 ? std::log(sim.states[k_end].norm()) / t_end : 0.0;
-  // Floquet growth from a monodromy computed to rtol is only resolved to
-  // about rtol / period: below that a "positive" growth is rounding.
-  const double resolution = best.period > 0.0 ? 100.0 * options.cvode.rtol / best.period : 0.0;
-  report.found = confirmed.ok && sim.status == IntegrationStatus::kSuccess &&
-                 report.growth_rate > options.growth_tolerance + resolution && report.simulated_growth_rate > 0.0;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::ostringstream s;
   s << (report.found ? "destabilising schedule found" : "no destabilising schedule found") << ": growth rate "
     << FormatNumber(report.growth_rate) << " 1/s (Floquet, CVODE; optimiser " << FormatNumber(report.growth_rate_magnus)
     << "; simulation " << FormatNumber(report.simulated_growth_rate) << " over " << FormatNumber(t_end) << " s), "
-    << best.waypoints.size() << " waypoint" << (best.waypoints.size() == 1 ? "" : "s") << ", period "
-    << FormatNumber(best.period) << " s; " << report.evaluations << " evaluations from " << report.starts << " starts";
+    << report.schedule.waypoints.size() << " waypoint" << (report.schedule.waypoints.size() == 1 ? "" : "s") << ", period "
+    << FormatNumber(report.schedule.period) << " s; " << report.evaluations << " evaluations from " << report.starts << " starts";
   if (!confirmed.ok) s << "; confirmation failed: " << confirmed.error;
-  if (sim.status != IntegrationStatus::kSuccess) s << "; simulation failed: " << ToString(sim.status);
+  if (sim_status != IntegrationStatus::kSuccess) s << "; simulation failed: " << ToString(sim_status);
   report.summary = s.str();
   return report;
 }

@@ -23,6 +23,7 @@
 #include <string>
 
 #include "lpv/analysis/matrix_function.h"
+#include "lpv/core/progress.h"
 #include "lpv/falsify/floquet.h"
 #include "lpv/falsify/schedule.h"
 #include "lpv/model/lpv_model.h"
@@ -45,6 +46,15 @@ struct FalsifyOptions {
   /// found when the CVODE-confirmed growth rate exceeds this [1/s].
   double growth_tolerance = 1e-6;
   CvodeOptions cvode{1e-10, 1e-12, 1000000, 5, 0.0};
+  /// Destabilising schedules found at rates no higher than this search's
+  /// (a falsification at a lower rate bound): each stays admissible here
+  /// (it moves no faster than it did), so it is evaluated as it is, and,
+  /// time-scaled to the rates allowed here, it starts a local search. With
+  /// them a rate above a falsified one is falsified too (issue 24 item 8).
+  /// Each must have waypoints of this space.
+  std::vector<PeriodicSchedule> seeds;
+  /// Receives a line per number of waypoints searched; empty: silent.
+  ProgressSink progress;
   /// Throws InputError for values outside the documented ranges.
   void Check() const;
 };

@@ -16,14 +16,35 @@ std::vector<LyapunovClass> DefaultClasses() {
   return {LyapunovClass::Parse("constant"), LyapunovClass::Parse("affine"), LyapunovClass::Parse("poly:2")};
 }
 
-// The falsified-rate search over `falsify(nu)` (see the header).
-void SearchFalsified(const std::function<FalsifyReport(double)>& falsify, double floor, const RateBracketOptions& o,
-                     RateBracketReport* report) {
+using FalsifyAt = std::function<FalsifyReport(double, const std::vector<PeriodicSchedule>&)>;
+
+// The falsified-rate search over `falsify(nu, seeds)` (see the header).
+void SearchFalsified(const FalsifyAt& falsify, double floor, const RateBracketOptions& o, RateBracketReport* report) {
+  // Destabilising schedules and the rates they were found at: each stays
+  // admissible at every higher rate, where it seeds the falsifier, so that
+  // the falsified side of the bracket is monotone.
+  std::vector<std::pair<double, PeriodicSchedule>> found_at;
   auto run = [&](double nu) {
+    // A rate already tried is not tried again.
+    for (const FalsifyEvaluation& e : report->falsify_history) {
+      if (e.rate == nu) return e.found;
+    }
+    std::vector<PeriodicSchedule> seeds;
+    for (const auto& [rate, schedule] : found_at) {
+      if (rate <= nu) seeds.push_back(schedule);
+    }
     const auto start = std::chrono::steady_clock::now();
-    FalsifyReport r = falsify(nu);
+    FalsifyReport r = falsify(nu, seeds);
+    if (r.found) found_at.emplace_back(nu, r.schedule);
     report->falsify_history.push_back(
         {nu, r.found, r.growth_rate, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+    if (o.progress) {
+      o.progress("falsifier at " + FormatNumber(nu) + ": " +
+                 (r.found ? "destabilising schedule, growth " + FormatNumber(r.growth_rate) + " 1/s"
+                          : std::string("none found")) +
+                 " (" + FormatNumber(report->falsify_history.back().seconds) + " s; " +
+                 std::to_string(report->falsify_history.size()) + " falsifier runs)");
+    }
     if (r.found && (!report->has_falsified || nu < report->falsified)) {
       report->has_falsified = true;
       report->falsified = nu;
@@ -73,14 +94,17 @@ void SearchFalsified(const std::function<FalsifyReport(double)>& falsify, double
   }
 }
 
-RateBracketReport Run(const std::function<SearchResult(const SearchOptions&)>& certify,
-                      const std::function<FalsifyReport(double)>& falsify, const RateBracketOptions& options) {
+RateBracketReport Run(const std::function<SearchResult(const SearchOptions&)>& certify, const FalsifyAt& falsify,
+                      const RateBracketOptions& options) {
   options.Check();
   RateBracketReport report;
   double floor = 0.0;
   for (const LyapunovClass& c : options.classes.empty() ? DefaultClasses() : options.classes) {
     SearchOptions s = options.search;
     s.certify.lyapunov = c;
+    if (options.progress && !s.progress) {
+      s.progress = [&options, c](const std::string& line) { options.progress(c.ToString() + ": " + line); };
+    }
     report.certified.push_back(certify(s));
     const SearchResult& r = report.certified.back();
     // A class certified at every rate (constant P) says nothing about where
@@ -127,9 +151,10 @@ RateBracketReport RateBrackets(const MatrixFunction& A, const ParameterSet& para
                                const RateBracketOptions& options, bool vertex_convexity) {
   const SearchTarget rate = SearchTarget::Parse("rate");
   return Run([&](const SearchOptions& s) { return Search(A, parameters, solver, rate, s, vertex_convexity); },
-             [&](double nu) {
+             [&](double nu, const std::vector<PeriodicSchedule>& seeds) {
                FalsifyOptions f = options.falsify;
                f.rate = nu;
+               f.seeds = seeds;
                return Falsify(A, ScheduleSpace::FromParameters(parameters, nu), f);
              },
              options);
@@ -138,9 +163,10 @@ RateBracketReport RateBrackets(const MatrixFunction& A, const ParameterSet& para
 RateBracketReport RateBracketsModel(const LpvModel& model, LmiSolver& solver, const RateBracketOptions& options) {
   const SearchTarget rate = SearchTarget::Parse("rate");
   return Run([&](const SearchOptions& s) { return SearchModel(model, solver, rate, s); },
-             [&](double nu) {
+             [&](double nu, const std::vector<PeriodicSchedule>& seeds) {
                FalsifyOptions f = options.falsify;
                f.rate = nu;
+               f.seeds = seeds;
                return FalsifyModel(model, f);
              },
              options);

@@ -17,6 +17,10 @@
 // bisecting between the largest rate without a counterexample and the
 // smallest with one, to `tolerance`. Rates are |rho_j'| <= nu for every
 // parameter, or |alpha_i'| <= nu for a polytope's weights, in both searches.
+// A rate is never tried twice, and a destabilising schedule found at a rate
+// seeds the falsifier at every higher rate (FalsifyOptions::seeds), where it
+// is still admissible: so once a rate is falsified, every higher rate tried
+// is too, and the bracket never contradicts itself.
 #ifndef LPV_FALSIFY_RATE_BRACKETS_H_
 #define LPV_FALSIFY_RATE_BRACKETS_H_
 
@@ -40,6 +44,9 @@ struct RateBracketOptions {
   double tolerance = 0.02;
   double upper_limit = 1e4;
   int max_evaluations = 30;
+  /// Receives a line per certification and per falsifier run; empty:
+  /// silent.
+  ProgressSink progress;
   /// Throws InputError for values outside their ranges.
   void Check() const;
 };

@@ -123,6 +123,22 @@ PeriodicSchedule PeriodicSchedule::Make(const ScheduleSpace& space, std::vector<
   return s;
 }
 
+PeriodicSchedule PeriodicSchedule::MakeWithLegs(const ScheduleSpace& space, std::vector<Eigen::VectorXd> waypoints,
+                                                std::vector<double> dwells, const std::vector<double>& legs) {
+  PeriodicSchedule s = Make(space, std::move(waypoints), std::move(dwells));
+  if (legs.size() != s.legs.size()) ThrowInputError(kSource, "legs", "one leg time per waypoint is required");
+  s.period = 0.0;
+  for (std::size_t k = 0; k < legs.size(); ++k) {
+    if (!(legs[k] >= s.legs[k] * (1.0 - 1e-12)) || !std::isfinite(legs[k])) {
+      ThrowInputError(kSource, "legs", "leg " + std::to_string(k) + " is faster than the rate bounds allow",
+                      FormatNumber(legs[k]) + " s < " + FormatNumber(s.legs[k]) + " s");
+    }
+    s.legs[k] = std::max(legs[k], s.legs[k]);
+    s.period += s.dwells[k] + s.legs[k];
+  }
+  return s;
+}
+
 std::vector<PeriodicSchedule::Segment> PeriodicSchedule::Segments() const {
   std::vector<Segment> out;
   double t = 0.0;

@@ -63,6 +63,13 @@ struct PeriodicSchedule {
   /// coordinate to move.
   static PeriodicSchedule Make(const ScheduleSpace& space, std::vector<Eigen::VectorXd> waypoints,
                                std::vector<double> dwells);
+  /// The same with given leg times, each at least the shortest the space's
+  /// rate bounds allow (a leg may be slower than the bounds, never faster):
+  /// a schedule found at a lower rate bound, kept as it is at a higher one.
+  /// Throws InputError as Make, and for a leg shorter than allowed or a
+  /// count other than one per waypoint.
+  static PeriodicSchedule MakeWithLegs(const ScheduleSpace& space, std::vector<Eigen::VectorXd> waypoints,
+                                       std::vector<double> dwells, const std::vector<double>& legs);
   /// rho(t) for any t >= 0 (periodic).
   Eigen::VectorXd Evaluate(double t) const;
 

@@ -55,8 +55,15 @@ TEST(CertifyCommandTest, OptionsReachTheAnalysis) {
   EXPECT_EQ(j["decay"], 0.01);
   EXPECT_EQ(j["solver"], "csdp");
   EXPECT_EQ(j["verdict"], "feasible");
-  EXPECT_EQ(j["certificate"]["P"].size(), 6u);
+  // The certificate of poly:2 or of a nested poorer class (one P_k per basis
+  // term either way); with --no-nested the six terms of poly:2 in two
+  // parameters.
+  EXPECT_EQ(j["certificate"]["P"].size(), j["certificate"]["basis"].size());
   EXPECT_GE(j["certified_decay_rate"].get<double>(), 0.01);
+  const CliResult alone = RunLpv("certify " + ProblemPath("affine_two_parameter.json") +
+                                 " --lyapunov=poly:2 --decay 0.01 --solver csdp --no-nested --json");
+  ASSERT_EQ(alone.status, 0) << alone.err;
+  EXPECT_EQ(nlohmann::json::parse(alone.out)["certificate"]["P"].size(), 6u);
 }
 
 TEST(CertifyCommandTest, GainTableClosedLoop) {

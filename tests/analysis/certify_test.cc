@@ -116,13 +116,13 @@ TEST(CertifyTest, MultiAffineConstantPUsesVertexConvexity) {
   EXPECT_NEAR(r.margin, r.lmi_margin, 1e-6);
 }
 
-// The margin form's solution, pulled inside P's bounds before it is
-// verified, is verified on both backends, so one solve suffices and the
-// reported margins are the same problem's on both. Before the pull, CSDP's
-// P <= I violated by ~1e-8 failed verification: it fell back to the
-// feasibility form (2 solves) and reported the margin of a P >= I solution
-// (7.27 instead of 0.163 on the polytope). The margins agree to 1e-5
-// relative: the pull moves them by ~1e-6 and the backends' own optima
+// The margin form's solution, verified against the homogeneous conditions
+// (not its normalisation I/kappa <= P <= I, which CSDP violates by ~1e-8),
+// is verified on both backends, so one solve suffices (the class alone:
+// nested_classes off) and the reported margins are the same problem's on
+// both. Before, CSDP fell back to the feasibility form (2 solves) and
+// reported the margin of a P >= I solution (7.27 instead of 0.163 on the
+// polytope). The margins agree to 1e-5 relative: the backends' own optima
 // differ by ~1e-8 here.
 TEST(CertifyTest, MarginFormIsVerifiedAndAgreesAcrossBackends) {
   const struct {
@@ -133,7 +133,9 @@ TEST(CertifyTest, MarginFormIsVerifiedAndAgreesAcrossBackends) {
     const LpvProblem problem = LoadProblemFile(std::string(LPV_SOURCE_DIR) + c.file);
     std::vector<double> margins;
     for (const auto& solver : Backends()) {
-      const CertifyReport r = CertifyModel(problem.model, *solver, Options(c.lyapunov));
+      CertifyOptions alone = Options(c.lyapunov);
+      alone.nested_classes = false;
+      const CertifyReport r = CertifyModel(problem.model, *solver, alone);
       ASSERT_EQ(r.verdict, Verdict::kFeasible) << c.file << " " << solver->name() << ": " << r.summary;
       EXPECT_EQ(r.solves, 1) << c.file << " " << solver->name() << ": the margin form was not verified";
       EXPECT_GT(r.margin, 0.0);

@@ -49,8 +49,11 @@ TEST(EvidenceTest, FilePackageReverifiesAndRecordsChecksums) {
     ASSERT_EQ(certified["verdict"], "feasible");
     const nlohmann::json v = VerifyJson(dir);
     EXPECT_TRUE(v["verified"].get<bool>()) << v.dump();
-    // The same refinement on the same data: the same margin.
-    EXPECT_DOUBLE_EQ(v["margin"].get<double>(), certified["margin"].get<double>());
+    // The same refinement on the same data: the same margin, up to the
+    // rounding of the normalisation P / p_max when the certificate's bound on
+    // P was above 1 (the verification's own tolerance is 1e-9 relative).
+    EXPECT_NEAR(v["margin"].get<double>(), certified["margin"].get<double>(),
+                1e-12 * certified["margin"].get<double>());
     // The copied model is byte-identical and its digest is the recorded one.
     const std::string copy = ReadTextFile(dir + "/model.json");
     EXPECT_EQ(copy, ReadTextFile(ProblemPath("affine_two_parameter.json")));

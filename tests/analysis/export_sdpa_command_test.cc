@@ -291,7 +291,7 @@ TEST(ExportSdpaCommandTest, BadInputFilesExitTwoAndWriteNothing) {
 TEST(ExportSdpaCommandTest, UnwritableOutputExitsTwo) {
   const CliResult r = Export(Quoted(ProblemPath("spring.json")) + " /nonexistent-dir/qs.dat-s");
   EXPECT_EQ(r.status, 2);
-  EXPECT_THAT(r.err, HasSubstr("/nonexistent-dir/qs.dat-s: cannot open the file for writing"));
+  EXPECT_THAT(r.err, HasSubstr("/nonexistent-dir/qs.dat-s: OUT: cannot be written"));
   EXPECT_EQ(r.out, "");
 }
 

@@ -133,27 +133,27 @@ std::string Dump(const std::vector<CampaignResult>& results) {
 
 TEST(CampaignTest, ResultsDoNotDependOnThreadsOrShards) {
   const Campaign c = Parse(Small());
-  const std::vector<CampaignResult> one = RunCampaign(c, {1, 0, 1});
+  const std::vector<CampaignResult> one = RunCampaign(c, {1, 0, 1, {}});
   ASSERT_EQ(one.size(), c.runs.size());
-  EXPECT_EQ(Dump(RunCampaign(c, {2, 0, 1})), Dump(one));
-  EXPECT_EQ(Dump(RunCampaign(c, {3, 0, 1})), Dump(one));
+  EXPECT_EQ(Dump(RunCampaign(c, {2, 0, 1, {}})), Dump(one));
+  EXPECT_EQ(Dump(RunCampaign(c, {3, 0, 1, {}})), Dump(one));
   std::vector<json> docs;
   std::vector<std::string> names;
   for (std::size_t s = 0; s < 3; ++s) {
-    docs.push_back(ResultsDocument(c, RunCampaign(c, {2, s, 3}), s, 3));
+    docs.push_back(ResultsDocument(c, RunCampaign(c, {2, s, 3, {}}), s, 3));
     names.push_back("shard " + std::to_string(s));
   }
   const MergedResults merged = MergeResults({docs[2], docs[0], docs[1]}, {names[2], names[0], names[1]});
   EXPECT_EQ(Dump(merged.results), Dump(one));
   EXPECT_THROW(MergeResults({docs[0], docs[1]}, {"a", "b"}), InputError);           // shard 2 missing
   EXPECT_THROW(MergeResults({docs[0], docs[0], docs[1], docs[2]}, {"a", "a", "b", "c"}), InputError);  // twice
-  EXPECT_THROW(RunCampaign(c, {1, 3, 3}), InputError);
-  EXPECT_THROW(RunCampaign(c, {0, 0, 1}), InputError);
+  EXPECT_THROW(RunCampaign(c, {1, 3, 3, {}}), InputError);
+  EXPECT_THROW(RunCampaign(c, {0, 0, 1, {}}), InputError);
 }
 
 TEST(CampaignTest, FaultsHaveTheirEffects) {
   const Campaign c = Parse(Small());
-  const std::vector<CampaignResult> r = RunCampaign(c, {2, 0, 1});
+  const std::vector<CampaignResult> r = RunCampaign(c, {2, 0, 1, {}});
   const CampaignResult& nominal = r[0];
   const CampaignResult& dropout = r[6];
   const CampaignResult& limit = r[7];

@@ -107,7 +107,7 @@ TEST(ModelCampaignTest, ScalarLoopIsTheExactDiscretisation) {
   EXPECT_EQ(c.runs[2].scale_A, 2.0);
   EXPECT_EQ(c.runs[2].scale_Bu, 0.5);
   EXPECT_EQ(c.runs[2].actuator_tau, 0.2);
-  const std::vector<CampaignResult> r = RunCampaign(c, {2, 0, 1});
+  const std::vector<CampaignResult> r = RunCampaign(c, {2, 0, 1, {}});
   ASSERT_EQ(r.size(), 3u);
   // The closed loops: x' = -2.2 x + 2 (+ 0.3), and with the factors and
   // the actuators' lag x' = -2 x + 0.5 ([1 0.5] u_a + 0.3).
@@ -160,7 +160,7 @@ TEST(ModelCampaignTest, TwoParameterLoopHeldAtANodeIsTheExactDiscretisation) {
   // Altitude is not named in the second transition: it stays at the
   // parameter's nominal value (the middle of [0, 3000]).
   EXPECT_EQ(c.runs[1].schedule[1].Evaluate(3.0), 1500.0);
-  const std::vector<CampaignResult> r = RunCampaign(c, {1, 0, 1});
+  const std::vector<CampaignResult> r = RunCampaign(c, {1, 0, 1, {}});
   for (const CampaignResult& x : r) EXPECT_TRUE(x.completed) << x.name << ": " << x.status;
 
   // At airspeed 60, altitude 3000 (node 3, first axis slowest) the loop is
@@ -225,7 +225,7 @@ TEST(ModelCampaignTest, TheConditionerLimitsToTheCertifiedRateByDefault) {
   doc.erase("conditioner");
   const Campaign c = ParseCampaign(doc.dump(), "pitch campaign", Problems());
   EXPECT_FALSE(c.schedule_rate_limit.has_value());
-  const std::vector<CampaignResult> r = RunCampaign(c, {2, 0, 1});
+  const std::vector<CampaignResult> r = RunCampaign(c, {2, 0, 1, {}});
   // The ramp at 4 m/s^2 from t = 1 s is followed at the certified 2 m/s^2
   // (gridded_pitch_axis.json): rate-limited from about 1 s to the end, and
   // 80 m/s is not reached by the controller before t = 6 s.
@@ -236,7 +236,7 @@ TEST(ModelCampaignTest, TheConditionerLimitsToTheCertifiedRateByDefault) {
   // With the campaign's own limit (100 m/s^2, PitchCampaign) the filter
   // follows the ramp; it is limited only once the raw value runs more than
   // tau * 100 = 5 m/s beyond the clamped 80 m/s (raw > 85 from t = 4.75 s).
-  const std::vector<CampaignResult> free = RunCampaign(ParseCampaign(PitchCampaign().dump(), "pitch", Problems()), {2, 0, 1});
+  const std::vector<CampaignResult> free = RunCampaign(ParseCampaign(PitchCampaign().dump(), "pitch", Problems()), {2, 0, 1, {}});
   EXPECT_NEAR(free[1].metrics.rate_limited_time, 1.25, 0.02);
 }
 
@@ -248,10 +248,10 @@ std::string Dump(const std::vector<CampaignResult>& results) {
 
 TEST(ModelCampaignTest, ResultsDoNotDependOnThreadsOrShards) {
   const Campaign c = ParseCampaign(PitchCampaign().dump(), "pitch campaign", Problems());
-  const std::vector<CampaignResult> one = RunCampaign(c, {1, 0, 1});
-  EXPECT_EQ(Dump(RunCampaign(c, {2, 0, 1})), Dump(one));
+  const std::vector<CampaignResult> one = RunCampaign(c, {1, 0, 1, {}});
+  EXPECT_EQ(Dump(RunCampaign(c, {2, 0, 1, {}})), Dump(one));
   std::vector<json> docs;
-  for (std::size_t s = 0; s < 2; ++s) docs.push_back(ResultsDocument(c, RunCampaign(c, {2, s, 2}), s, 2));
+  for (std::size_t s = 0; s < 2; ++s) docs.push_back(ResultsDocument(c, RunCampaign(c, {2, s, 2, {}}), s, 2));
   EXPECT_EQ(Dump(MergeResults({docs[1], docs[0]}, {"b", "a"}).results), Dump(one));
 }
 
@@ -284,7 +284,7 @@ TEST(ModelCampaignTest, NonlinearFileOfALinearPlantIsTheLinearModel) {
   const Campaign cl = ParseCampaign(linear.dump(), "linear");
   const Campaign cn = ParseCampaign(nonlinear.dump(), "nonlinear");
   ASSERT_NE(cn.nonlinear, nullptr);
-  const std::vector<CampaignResult> rl = RunCampaign(cl, {1, 0, 1}), rn = RunCampaign(cn, {1, 0, 1});
+  const std::vector<CampaignResult> rl = RunCampaign(cl, {1, 0, 1, {}}), rn = RunCampaign(cn, {1, 0, 1, {}});
   ASSERT_EQ(rl.size(), rn.size());
   for (std::size_t k = 0; k < rl.size(); ++k) {
     SCOPED_TRACE(rl[k].name);
@@ -309,7 +309,7 @@ TEST(ModelCampaignTest, NonlinearPlantIsTheSampledDataLoop) {
     "transitions": [{"name": "step", "schedule": 1, "reference": {"type": "step", "at": 0.5, "to": 1}}],
     "monte_carlo": {"runs": 1, "schedule": 1, "reference": {"type": "step", "at": 0.5, "to": 1},
                     "uncertainty": {"c": 0.5, "h": 2}}})");
-  const std::vector<CampaignResult> r = RunCampaign(ParseCampaign(doc.dump(), "duffing", Problems()), {1, 0, 1});
+  const std::vector<CampaignResult> r = RunCampaign(ParseCampaign(doc.dump(), "duffing", Problems()), {1, 0, 1, {}});
   ASSERT_EQ(r.size(), 2u);
   // The file's damping c = 0.4 and hardening h = 0.5, then the Monte Carlo
   // run's factors 0.5 and 2 on them.

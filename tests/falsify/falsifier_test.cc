@@ -144,6 +144,40 @@ TEST(FalsifierTest, FrozenInstabilityIsFoundWithItsAbscissa) {
   ExpectAdmissible(r);
 }
 
+// Issue 24 item 8: a schedule that destabilises the loop at one rate bound is
+// admissible at every higher one. Seeded with it, the falsifier at a higher
+// rate finds a destabilising schedule whatever its own search does (here
+// with no search at all: one waypoint, no random starts), with a growth at
+// least the seed's, and the seed itself is kept with its legs (moving no
+// faster than it did).
+TEST(FalsifierTest, ASeedFromALowerRateStaysDestabilising) {
+  const LpvProblem p = LoadProblemFile(testing_support::ProblemPath("pumped_oscillator.json"));
+  FalsifyOptions o;
+  o.rate = 4.0;
+  const FalsifyReport low = FalsifyModel(p.model, o);
+  ASSERT_TRUE(low.found) << low.summary;
+  FalsifyOptions high;
+  high.rate = 6.0;
+  high.max_waypoints = 1;  // the search alone can only dwell at one point: never destabilising
+  high.random_starts = 0;
+  high.seeds = {low.schedule};
+  const FalsifyReport seeded = FalsifyModel(p.model, high);
+  EXPECT_TRUE(seeded.found) << seeded.summary;
+  EXPECT_GE(seeded.growth_rate, low.growth_rate * (1.0 - 1e-6)) << seeded.summary;
+  high.seeds.clear();
+  EXPECT_FALSE(FalsifyModel(p.model, high).found);
+  // A leg faster than the bounds allow is not admissible.
+  const ScheduleSpace space = ScheduleSpace::FromModel(p.model, 4.0);
+  std::vector<double> legs = low.schedule.legs;
+  EXPECT_NO_THROW(PeriodicSchedule::MakeWithLegs(space, low.schedule.waypoints, low.schedule.dwells, legs));
+  for (double& l : legs) l *= 0.5;
+  bool moving = false;
+  for (double l : low.schedule.legs) moving = moving || l > 0.0;
+  if (moving) {
+    EXPECT_THROW(PeriodicSchedule::MakeWithLegs(space, low.schedule.waypoints, low.schedule.dwells, legs), InputError);
+  }
+}
+
 TEST(FalsifierTest, SameSeedSameAnswerAndBadOptionsRejected) {
   const LpvProblem spring = LoadProblemFile(testing_support::ProblemPath("spring.json"));
   FalsifyOptions o;

@@ -8,7 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "lpv/analysis/closed_loop.h"
 #include "lpv/core/error.h"
@@ -59,6 +62,38 @@ TEST(RateBracketsTest, CertifiedRatesLieBelowTheFalsifiedRate) {
       EXPECT_FALSE(e.found) << e.rate;
     }
   }
+}
+
+// Issue 24 item 8: a destabilising schedule found at a rate stays admissible
+// at every higher rate, so once a rate is falsified every higher rate the
+// search tries is falsified too (the falsifier is seeded with the schedule),
+// and no rate is tried twice. Progress comes through the sink, one line per
+// certification and per falsifier run.
+TEST(RateBracketsTest, FalsifiedSideIsMonotoneAndNoRateIsTriedTwice) {
+  const LpvProblem p = LoadProblemFile(testing_support::ProblemPath("pumped_oscillator.json"));
+  std::unique_ptr<LmiSolver> solver = MakeIpoptSolver();
+  RateBracketOptions o = Quick();
+  o.classes = {LyapunovClass::Parse("affine")};
+  o.tolerance = 0.01;  // many bisection steps near the boundary
+  std::vector<std::string> lines;
+  o.progress = [&lines](const std::string& line) { lines.push_back(line); };
+  const RateBracketReport r = RateBracketsModel(p.model, *solver, o);
+  ASSERT_TRUE(r.has_falsified) << r.summary;
+  std::vector<FalsifyEvaluation> history = r.falsify_history;
+  std::sort(history.begin(), history.end(), [](const FalsifyEvaluation& a, const FalsifyEvaluation& b) { return a.rate < b.rate; });
+  for (std::size_t k = 1; k < history.size(); ++k) {
+    EXPECT_NE(history[k].rate, history[k - 1].rate) << "rate tried twice";
+    if (history[k - 1].found) {
+      EXPECT_TRUE(history[k].found) << history[k - 1].rate << " then " << history[k].rate;
+    }
+  }
+  std::size_t falsifier_lines = 0, search_lines = 0;
+  for (const std::string& line : lines) {
+    falsifier_lines += line.find("falsifier at") != std::string::npos ? 1 : 0;
+    search_lines += line.find("search: evaluation") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_EQ(falsifier_lines, r.falsify_history.size());
+  EXPECT_EQ(search_lines, static_cast<std::size_t>(r.certified[0].evaluations));
 }
 
 TEST(RateBracketsTest, LoopsCertifiedAtEveryRateAreNotFalsified) {
