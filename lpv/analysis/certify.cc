@@ -473,6 +473,7 @@ CertifyReport CertifyNested(const std::function<CertifyReport(const CertifyOptio
   if (!better) {
     report.solves += base.solves;
     report.solve_seconds += base.solve_seconds;
+    RewriteCertifySummary(options, &report);
     return report;
   }
   // The poorer class's certificate is one of this class too (its P with the

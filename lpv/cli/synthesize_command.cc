@@ -160,6 +160,8 @@ int RunSynthesize(const Args& args) {
     }
     j["K"] = K;
     j["margin"] = r.margin;
+    j["design_decay_rate"] = r.design_decay_rate;
+    j["certified_decay_rate"] = r.closed_loop.certified_decay_rate;
     if (!polytope && !r.Y.empty()) {
       // K(rho) = W(rho) Y(rho)^-1 between the nodes as the synthesis
       // designed it (the table interpolates K itself).

@@ -268,6 +268,13 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
                                                    tracking ? options.references : SignalList(), std::move(gains));
   double largest_gain = 0.0;
   for (const Eigen::MatrixXd& K : report.K) largest_gain = std::max(largest_gain, Eigen::JacobiSVD<Eigen::MatrixXd>(K).singularValues()(0));
+  if (report.margin > 0.0) {
+    double y_max = 0.0;
+    for (const Eigen::VectorXd& rho : report.nodes) {
+      y_max = std::max(y_max, SmallestSymmetricEigenvalue(Combine(report.basis, report.Y, rho)).largest);
+    }
+    if (y_max > 0.0) report.design_decay_rate = options.decay_rate + report.margin / (2.0 * y_max);
+  }
   // Dense check of the design, with P = Y^-1 and K = W Y^-1 pointwise.
   report.dense.worst_abscissa = -std::numeric_limits<double>::infinity();
   report.dense.worst_margin = std::numeric_limits<double>::infinity();
@@ -370,9 +377,10 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
   std::ostringstream out;
   out << VerdictName(report.verdict) << ": K at " << report.nodes.size() << " nodes (" << options.lyapunov.ToString()
       << " Y, W; "
-      << (options.l2 ? "LMI margin " + FormatNumber(report.margin) + " with |u| <= " + FormatNumber(options.effort_bound) +
-                           " on x' Y^-1 x <= 1"
-          : report.effort_bound_met ? "LMI margin " + FormatNumber(report.margin) + " with ||K|| <= " + FormatNumber(options.effort_bound)
+      << (options.l2 ? "design decay rate " + FormatNumber(report.design_decay_rate) + " 1/s at the nodes with |u| <= " +
+                           FormatNumber(options.effort_bound) + " on x' Y^-1 x <= 1"
+          : report.effort_bound_met ? "design decay rate " + FormatNumber(report.design_decay_rate) +
+                                          " 1/s at the nodes with ||K|| <= " + FormatNumber(options.effort_bound)
                                                 : std::string("no verified margin-form design (effort bound or pole region too tight?): "
                                                               "feasibility-form design without effort bound"))
       << ", largest ||K|| " << FormatNumber(largest_gain) << "); dense check of A - Bu W Y^-1 with P = Y^-1 at "

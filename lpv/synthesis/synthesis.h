@@ -132,7 +132,14 @@ struct SynthesisReport {
   VerdictReport lmi_verdict;  ///< the synthesis LMI's (margin or feasibility form)
   /// t* of the margin form: the smallest margin over the stability LMI and
   /// the pole-region LMIs (0 when the feasibility form's design is used).
+  /// Raw: it grows with the scale of Y (I <= Y <= kappa I), so it is no
+  /// figure of merit; design_decay_rate is.
   double margin = 0.0;
+  /// The design's decay rate at the samples, alpha + t* / (2 max_c
+  /// lambda_max(Y_c)) [1/s]: with N >= t* I, V = x' Y^-1 x decays at least
+  /// that fast at the nodes (0 without a margin-form design). The tabulated
+  /// loop's certified figure is closed_loop.certified_decay_rate.
+  double design_decay_rate = 0.0;
   bool effort_bound_met = false;
   LyapunovBasis basis;
   std::vector<Eigen::MatrixXd> Y, W;

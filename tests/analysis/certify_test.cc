@@ -17,10 +17,12 @@
 
 #include <memory>
 
+#include "lpv/analysis/closed_loop.h"
 #include "lpv/core/error.h"
 #include "lpv/lmi/csdp_solver.h"
 #include "lpv/lmi/ipopt_solver.h"
 #include "lpv/model/problem_file.h"
+#include "lpv/schedule/gain_table.h"
 
 namespace lpv {
 namespace {
@@ -143,6 +145,46 @@ TEST(CertifyTest, MarginFormIsVerifiedAndAgreesAcrossBackends) {
       margins.push_back(r.margin);
     }
     EXPECT_NEAR(margins[0], margins[1], 1e-5 * margins[0]) << c.file;
+  }
+}
+
+// Issue 24 item 6: the certified figure is the decay rate, and a richer
+// class never reports a worse one than a poorer class (its P contains the
+// poorer class's): constant <= affine <= poly:2 on each problem, feasible
+// whenever a poorer class is. Alone (nested_classes off), poly:2 reports
+// less than affine on the gridded pitch loop (0.2875 against 0.3380 1/s
+// measured): the cell refinement of a richer P may certify less than its
+// samples promise.
+TEST(CertifyTest, RicherClassesNeverReportLess) {
+  auto solver = MakeIpoptSolver();
+  struct Case {
+    std::string file, table;
+  };
+  const std::string data = std::string(LPV_SOURCE_DIR);
+  const std::vector<Case> cases = {{"/problems/pumped_oscillator.json", ""},
+                                   {"/problems/catalog/rolmip_mass_spring.json", ""},
+                                   {"/problems/gridded_pitch_axis.json", "/problems/gridded_pitch_axis_table.json"},
+                                   {"/tests/data/missile/missile.json", "/tests/data/missile/missile_affine_table.json"}};
+  for (const Case& c : cases) {
+    const LpvProblem problem = LoadProblemFile(data + c.file);
+    double previous = 0.0;
+    bool previous_feasible = false;
+    for (const char* lyapunov : {"constant", "affine", "poly:2"}) {
+      CertifyReport r;
+      if (c.table.empty()) {
+        r = CertifyModel(problem.model, *solver, Options(lyapunov));
+      } else {
+        const MatrixFunctionPtr loop = ClosedLoopFunction(problem.model, GainTable::Load(data + c.table), c.file);
+        r = Certify(*loop, problem.model.parameters(), *solver, Options(lyapunov));
+      }
+      EXPECT_EQ(r.lyapunov.ToString(), lyapunov);
+      if (previous_feasible) {
+        EXPECT_EQ(r.verdict, Verdict::kFeasible) << c.file << " " << lyapunov;
+      }
+      EXPECT_GE(r.certified_decay_rate, previous) << c.file << " " << lyapunov << ": " << r.summary;
+      previous = std::max(previous, r.certified_decay_rate);
+      previous_feasible = previous_feasible || r.verdict == Verdict::kFeasible;
+    }
   }
 }
 
