@@ -428,12 +428,20 @@ CertifyReport CertifyModelOneClass(const LpvModel& model, LmiSolver& solver, con
       ThrowInputError(kSource, "box_conditions", "the box Polya conditions are for parameter boxes; a polytope takes "
                                                  "its own Polya conditions (affine or poly:G with a Polya order)");
     }
-    if (options.lyapunov.kind != LyapunovClass::Kind::kConstant) return CertifyPolytope(model, solver, options);
+    // Weights that move arbitrarily fast: P constant in them, whatever the
+    // class (as a box parameter with an unbounded rate is treated).
+    const bool weights_fixed_p = !model.simplex_rate().bounded();
+    if (options.lyapunov.kind != LyapunovClass::Kind::kConstant && !weights_fixed_p) {
+      return CertifyPolytope(model, solver, options);
+    }
     const ProblemScaling scaling = ComputeProblemScaling(a.matrices());
     std::vector<Eigen::MatrixXd> vertices;
     vertices.reserve(a.matrices().size());
     for (const Eigen::MatrixXd& v : a.matrices()) vertices.push_back(scaling.ScaleState(v));
     CertifyReport report = CertifyPolytopeConstant(vertices, solver, ScaledCertifyOptions(options, scaling));
+    if (options.lyapunov.kind != LyapunovClass::Kind::kConstant) {
+      report.method += " (constant in the weights: their rates are unbounded, as a box parameter's would be)";
+    }
     FinishCertifyReport(scaling, options, &report);
     return report;
   }

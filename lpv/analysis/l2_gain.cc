@@ -12,6 +12,7 @@
 #include "lpv/analysis/sample_points.h"
 #include "lpv/analysis/symmetric_eigen.h"
 #include "lpv/core/error.h"
+#include "lpv/lmi/definiteness.h"
 
 namespace lpv {
 
@@ -255,57 +256,61 @@ L2GainReport Run(const Plant& plant, const ParameterSet* parameters, const std::
       report.verdict = Verdict::kUnknown;
       break;
     }
-    const std::vector<MatrixFunctionPtr> functions = BrlFunctions(plant, report, report.P, gamma_c);
-    if (convexity || vertices != nullptr) {
-      // N is affine (polytope) or multi-affine (box, constant P) in the
-      // parameters: positive definiteness at the vertices covers the set.
-      bool ok = true;
-      for (const Eigen::VectorXd& rho : report.samples) {
-        for (const MatrixFunctionPtr& f : functions) {
-          const SmallestEigenvalue e = SmallestSymmetricEigenvalue(f->Evaluate(rho));
-          ok = ok && e.value > e.allowance;
+    // The guarantee's check of P at gamma: at the vertices when N is affine
+    // (polytope) or multi-affine (box, constant P) in the parameters, else
+    // the cell refinement over the box.
+    const bool at_vertices = convexity || vertices != nullptr;
+    auto whole_set_ok = [&](const std::vector<Eigen::MatrixXd>& P, double gamma, PositiveDefiniteCheck* check) {
+      const std::vector<MatrixFunctionPtr> functions = BrlFunctions(plant, report, P, gamma);
+      if (at_vertices) {
+        for (const Eigen::VectorXd& rho : report.samples) {
+          for (const MatrixFunctionPtr& f : functions) {
+            if (!PositiveDefiniteBound(f->Evaluate(rho)).positive) return false;
+          }
         }
+        return true;
       }
-      report.verdict = ok ? Verdict::kFeasible : Verdict::kUnknown;
-      report.guarantee = ok ? CertificateGuarantee::kWholeSetConvexity : CertificateGuarantee::kSamplesOnly;
-      if (ok) report.gamma = gamma_c;
-      break;
-    }
-    report.whole_set = CheckPositiveDefinite(functions, lo, hi, axes, whole_set);
-    if (report.whole_set.outcome == WholeSetCheck::Outcome::kCertified) {
+      *check = CheckPositiveDefinite(functions, lo, hi, axes, whole_set);
+      return check->outcome == WholeSetCheck::Outcome::kCertified;
+    };
+    PositiveDefiniteCheck first_check;
+    if (whole_set_ok(report.P, gamma_c, &first_check)) {
       report.verdict = Verdict::kFeasible;
-      report.guarantee = CertificateGuarantee::kWholeSetRefinement;
+      report.guarantee = at_vertices ? CertificateGuarantee::kWholeSetConvexity : CertificateGuarantee::kWholeSetRefinement;
       report.gamma = gamma_c;
-      if (failed_slack > 0.0) {
-        // The tenfold step overshot by up to 10x: bisect the slack (in log)
-        // between the last one that failed and this one, on the same samples
-        // (when the last failure was at this slack too, with fewer samples:
-        // from a tenth of it).
-        double failed = failed_slack < slack ? failed_slack : slack / 10.0, works = slack;
-        for (int step = 0; step < options.tighten_steps; ++step) {
-          const double mid = std::sqrt(failed * works);
-          const double gamma_m = std::max(0.0, report.gamma_lmi) * (1.0 + mid) + 1e-12;
-          std::vector<Eigen::MatrixXd> tight_p;
-          PositiveDefiniteCheck tight_check;
-          const VerdictReport kept = report.lmi_verdict;
-          bool ok = StrictlyFeasibleP(plant, gamma_m, p_cap, names, solver, options, &report, &tight_p);
-          if (ok) {
-            tight_check = CheckPositiveDefinite(BrlFunctions(plant, report, tight_p, gamma_m), lo, hi, axes, whole_set);
-            ok = tight_check.outcome == WholeSetCheck::Outcome::kCertified;
-          }
-          if (ok) {
-            works = mid;
-            report.gamma = gamma_m;
-            report.P = std::move(tight_p);
-            report.whole_set = std::move(tight_check);
-          } else {
-            failed = mid;
-            report.lmi_verdict = kept;  // the certificate's check, not the failed attempt's
-          }
+      report.whole_set = std::move(first_check);
+      // The smallest gamma the guarantee allows: the slack bisected (in log)
+      // between the last one that failed (or kMinL2Slack) and this one, on
+      // the same samples, until the two gammas differ by less than
+      // options.gamma_tolerance (relative) or tighten_steps run out.
+      double failed = failed_slack > 0.0 && failed_slack < slack ? failed_slack : kMinL2Slack, works = slack;
+      for (int step = 0; step < options.tighten_steps && (works - failed) / (1.0 + works) > options.gamma_tolerance;
+           ++step) {
+        const double mid = std::sqrt(failed * works);
+        const double gamma_m = std::max(0.0, report.gamma_lmi) * (1.0 + mid) + 1e-12;
+        std::vector<Eigen::MatrixXd> tight_p;
+        PositiveDefiniteCheck tight_check;
+        const VerdictReport kept = report.lmi_verdict;
+        const bool ok = StrictlyFeasibleP(plant, gamma_m, p_cap, names, solver, options, &report, &tight_p) &&
+                        whole_set_ok(tight_p, gamma_m, &tight_check);
+        if (ok) {
+          works = mid;
+          report.gamma = gamma_m;
+          report.P = std::move(tight_p);
+          report.whole_set = std::move(tight_check);
+        } else {
+          failed = mid;
+          report.lmi_verdict = kept;  // the certificate's check, not the failed attempt's
         }
       }
       break;
     }
+    if (at_vertices) {
+      report.verdict = Verdict::kUnknown;
+      report.guarantee = CertificateGuarantee::kSamplesOnly;
+      break;
+    }
+    report.whole_set = std::move(first_check);
     report.verdict = Verdict::kUnknown;
     report.guarantee = CertificateGuarantee::kSamplesOnly;
     // The bound at the samples is tight between them (violated) or too tight
@@ -398,12 +403,6 @@ L2GainReport PolytopeL2Gain(const LpvModel& model, LmiSolver& solver, const L2Ga
   }
   const int g = options.lyapunov.degree;
   const RateBound rate = model.simplex_rate();
-  if (!rate.bounded()) {
-    ThrowInputError(source, "simplex_rate",
-                    "a parameter-dependent P on a polytope needs a bound on the weights' rates "
-                    "(simplex_rate; 0 for time-invariant weights), or use the constant class",
-                    "unbounded");
-  }
   const double nu = std::max(std::abs(rate.lower()), std::abs(rate.upper()));
   const std::vector<Eigen::MatrixXd> A = VertexMatrices(model.a(), nv), B = VertexMatrices(model.b(), nv),
                                      C = VertexMatrices(model.c(), nv);
@@ -491,6 +490,29 @@ L2GainReport PolytopeL2Gain(const LpvModel& model, LmiSolver& solver, const L2Ga
     return true;
   };
 
+  // The independent check of a P at gamma: every coefficient recomputed in
+  // doubles, each proven definite.
+  auto coefficients_ok = [&](const std::vector<Eigen::MatrixXd>& P2, double gamma) {
+    SimplexPoly<Eigen::MatrixXd> pp;
+    for (std::size_t k = 0; k < exponents.size(); ++k) AddTerm(&pp, exponents[k], P2[k]);
+    for (const auto& [e, coefficient] : TimesSumPower(pp, nv, options.polya_order)) {
+      if (!PositiveDefiniteBound(coefficient / Multinomial(e)).positive) return false;
+    }
+    for (const Eigen::VectorXd& v : rates) {
+      const auto assemble = [&](const Eigen::MatrixXd& top, const Eigen::MatrixXd& pb, const Eigen::MatrixXd& c,
+                                const Eigen::MatrixXd& d, double w, double scale) {
+        Eigen::MatrixXd N(n + m + p, n + m + p);
+        N << top, pb, c.transpose(), pb.transpose(), -gamma * w * Eigen::MatrixXd::Identity(m, m), d.transpose(), c, d,
+            -gamma * w * Eigen::MatrixXd::Identity(p, p);
+        return Eigen::MatrixXd(-scale * N);
+      };
+      for (const Eigen::MatrixXd& negated : BrlCoefficients<Eigen::MatrixXd>(
+               A, B, C, D, exponents, P2, v, options.polya_order, [](double w) { return w; }, assemble)) {
+        if (!PositiveDefiniteBound(negated).positive) return false;
+      }
+    }
+    return true;
+  };
   std::vector<Eigen::MatrixXd> P1, P2;
   double gamma_lmi = 0.0, t = 0.0;
   if (!solve(-1.0, 0.0, &P1, &gamma_lmi)) {
@@ -500,35 +522,28 @@ L2GainReport PolytopeL2Gain(const LpvModel& model, LmiSolver& solver, const L2Ga
     double p_cap = 1e-12;
     for (const Eigen::MatrixXd& pk : P1) p_cap = std::max(p_cap, SmallestSymmetricEigenvalue(pk).largest);
     p_cap *= 100.0 * static_cast<double>(P1.size());
-    const double gamma_c = std::max(0.0, gamma_lmi) * (1.0 + options.slack) + 1e-12;
-    if (solve(gamma_c, p_cap, &P2, &t)) {
-      // The independent check: every coefficient recomputed in doubles.
-      bool ok = true;
-      SimplexPoly<Eigen::MatrixXd> pp;
-      for (std::size_t k = 0; k < exponents.size(); ++k) AddTerm(&pp, exponents[k], P2[k]);
-      for (const auto& [e, coefficient] : TimesSumPower(pp, nv, options.polya_order)) {
-        const SmallestEigenvalue s = SmallestSymmetricEigenvalue(coefficient / Multinomial(e));
-        ok = ok && s.value > s.allowance;
-      }
-      for (const Eigen::VectorXd& v : rates) {
-        const auto assemble = [&](const Eigen::MatrixXd& top, const Eigen::MatrixXd& pb, const Eigen::MatrixXd& c,
-                                  const Eigen::MatrixXd& d, double w, double scale) {
-          Eigen::MatrixXd N(n + m + p, n + m + p);
-          N << top, pb, c.transpose(), pb.transpose(), -gamma_c * w * Eigen::MatrixXd::Identity(m, m), d.transpose(),
-              c, d, -gamma_c * w * Eigen::MatrixXd::Identity(p, p);
-          return Eigen::MatrixXd(-scale * N);
-        };
-        for (const Eigen::MatrixXd& negated : BrlCoefficients<Eigen::MatrixXd>(
-                 A, B, C, D, exponents, P2, v, options.polya_order, [](double w) { return w; }, assemble)) {
-          const SmallestEigenvalue s = SmallestSymmetricEigenvalue(negated);
-          ok = ok && s.value > s.allowance;
+    auto gamma_at = [&](double slack) { return std::max(0.0, gamma_lmi) * (1.0 + slack) + 1e-12; };
+    double slack = options.slack;
+    if (solve(gamma_at(slack), p_cap, &P2, &t) && coefficients_ok(P2, gamma_at(slack))) {
+      report.verdict = Verdict::kFeasible;
+      report.guarantee = CertificateGuarantee::kWholeSetPolya;
+      report.gamma = gamma_at(slack);
+      report.P = P2;
+      // The smallest certified gamma (L2Gain's step 4).
+      double failed = kMinL2Slack;
+      for (int step = 0; step < options.tighten_steps && (slack - failed) / (1.0 + slack) > options.gamma_tolerance;
+           ++step) {
+        const double mid = std::sqrt(failed * slack);
+        const VerdictReport kept = report.lmi_verdict;
+        std::vector<Eigen::MatrixXd> tight;
+        if (solve(gamma_at(mid), p_cap, &tight, &t) && coefficients_ok(tight, gamma_at(mid))) {
+          slack = mid;
+          report.gamma = gamma_at(mid);
+          report.P = std::move(tight);
+        } else {
+          failed = mid;
+          report.lmi_verdict = kept;
         }
-      }
-      if (ok) {
-        report.verdict = Verdict::kFeasible;
-        report.guarantee = CertificateGuarantee::kWholeSetPolya;
-        report.gamma = gamma_c;
-        report.P = P2;
       }
     }
   }
@@ -544,8 +559,11 @@ void L2GainOptions::Check() const {
   if (!(slack > 0.0) || !std::isfinite(slack)) ThrowInputError(source, "slack", "must be finite and > 0", FormatNumber(slack));
   if (min_axis_samples < 2) ThrowInputError(source, "min_axis_samples", "must be >= 2", std::to_string(min_axis_samples));
   if (max_rounds < 1) ThrowInputError(source, "max_rounds", "must be >= 1", std::to_string(max_rounds));
-  if (tighten_steps < 0 || tighten_steps > 20) {
-    ThrowInputError(source, "tighten_steps", "must be in 0..20", std::to_string(tighten_steps));
+  if (tighten_steps < 0 || tighten_steps > 40) {
+    ThrowInputError(source, "tighten_steps", "must be in 0..40", std::to_string(tighten_steps));
+  }
+  if (!(gamma_tolerance > 0.0) || !std::isfinite(gamma_tolerance)) {
+    ThrowInputError(source, "gamma_tolerance", "must be finite and > 0", FormatNumber(gamma_tolerance));
   }
   if (polya_order < 0 || polya_order > 12) {
     ThrowInputError(source, "polya_order", "must be an integer in 0..12", std::to_string(polya_order));
@@ -584,7 +602,12 @@ L2GainReport L2GainModel(const LpvModel& model, LmiSolver& solver, const L2GainO
   const Eigen::MatrixXd zero_d = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(model.n_outputs()),
                                                        static_cast<Eigen::Index>(model.n_disturbances()));
   if (model.scheduling() == LpvModel::Scheduling::kSimplex) {
-    if (options.lyapunov.kind != LyapunovClass::Kind::kConstant) return PolytopeL2Gain(model, solver, options);
+    // Weights that move arbitrarily fast: P constant in them, whatever the
+    // class (a box parameter with an unbounded rate is treated the same).
+    const bool weights_fixed_p = !model.simplex_rate().bounded();
+    if (options.lyapunov.kind != LyapunovClass::Kind::kConstant && !weights_fixed_p) {
+      return PolytopeL2Gain(model, solver, options);
+    }
     const std::size_t nv = model.n_vertices();
     const auto dims = static_cast<Eigen::Index>(nv);
     auto weights = [nv](const ParameterMatrix& m) { return WeightFunction(m, nv); };
@@ -596,8 +619,12 @@ L2GainReport L2GainModel(const LpvModel& model, LmiSolver& solver, const L2GainO
     const std::vector<Eigen::VectorXd> vertices = SimplexVertices(nv);
     std::vector<std::string> names;
     for (std::size_t i = 0; i < nv; ++i) names.push_back("alpha" + std::to_string(i + 1));
-    return Run(plant, nullptr, &vertices, AnalyseFrozenPolytope(model.a().matrices(), options.frozen),
-               std::move(basis), {Eigen::VectorXd::Zero(dims)}, names, solver, options, true);
+    L2GainReport report = Run(plant, nullptr, &vertices, AnalyseFrozenPolytope(model.a().matrices(), options.frozen),
+                              std::move(basis), {Eigen::VectorXd::Zero(dims)}, names, solver, options, true);
+    if (weights_fixed_p && options.lyapunov.kind != LyapunovClass::Kind::kConstant) {
+      report.summary += " (P constant in the weights: their rates are unbounded, as a box parameter's would be)";
+    }
+    return report;
   }
   const std::size_t d = model.parameters().size();
   const MatrixFunctionPtr A = MakeFunction(model.a(), d), B = MakeFunction(model.b(), d),

@@ -17,12 +17,23 @@
 //     100 times the largest P of step 1), -N(gamma_c) >= t I at the samples:
 //     a strictly feasible P, verified by eigenvalues.
 //  3. The whole-set check (whole_set_check.h) of P and -N(., v, gamma_c) on
-//     the box. When it fails, its violating points become samples (as in
-//     Certify) and the slack grows tenfold (up to 1), since a bound that is
-//     tight at the samples is usually tight just beside them. Once a grown
-//     slack certifies, tighten_steps bisection steps between it and the
-//     last failed one look for a smaller certified gamma.
-// The reported gamma is gamma_c: a verified upper bound over the whole set.
+//     the box (at the vertices when N is affine in the parameters). When it
+//     fails, its violating points become samples (as in Certify) and the
+//     slack grows tenfold (up to 1), since a bound that is tight at the
+//     samples is usually tight just beside them.
+//  4. Once a slack certifies, the slack is bisected (in log) down towards
+//     the last failed one, or kMinL2Slack, until the certified and the
+//     failed gamma differ by less than gamma_tolerance (relative): the
+//     smallest gamma the guarantee certifies, not the first slack that
+//     worked (the ROLMIP mass-spring: gamma_lmi 2.84294 was reported as
+//     2.8713, slack 1 %; now 2.842944). Each step costs a solve and a
+//     whole-set check.
+// The reported gamma is the last certified gamma_c: a verified upper bound
+// over the whole set.
+//
+// A polytope whose weights' rates are unbounded takes a P constant in them,
+// whatever the class asked (as a box parameter with an unbounded rate does):
+// the report's method says so.
 #ifndef LPV_ANALYSIS_L2_GAIN_H_
 #define LPV_ANALYSIS_L2_GAIN_H_
 
@@ -37,6 +48,10 @@
 
 namespace lpv {
 
+/// The smallest slack the bisection of L2Gain tries: below the solvers'
+/// tolerance (about 1e-8 relative) a smaller gamma cannot be told apart.
+constexpr double kMinL2Slack = 1e-9;
+
 /// Options of L2Gain (defaults here only).
 struct L2GainOptions {
   LyapunovClass lyapunov;
@@ -44,11 +59,14 @@ struct L2GainOptions {
   /// certificate strict (first round; multiplied by 10 after each round
   /// whose whole-set check fails, up to 1).
   double slack = 1e-2;
-  /// After a whole-set certificate at a slack grown past `slack`, this many
-  /// bisection steps (geometric, between the last failed slack and the
+  /// After a whole-set certificate, at most this many bisection steps
+  /// (geometric, between the last failed slack, or kMinL2Slack, and the
   /// certified one, same samples) look for a smaller certified gamma (>= 0;
   /// each costs a solve and a whole-set check).
-  int tighten_steps = 3;
+  int tighten_steps = 20;
+  /// The bisection stops once the certified gamma and the last failed one
+  /// differ by at most this, relative to the certified gamma (> 0).
+  double gamma_tolerance = 1e-6;
   int min_axis_samples = 5;
   int max_rounds = 12;
   /// Polya order d of a parameter-dependent P on a polytope (>= 0).

@@ -265,8 +265,6 @@ TEST(CertifyCommandTest, BadUsageAndInputExitWithStatus2) {
         "certify " + spring + " --solver mosek", "certify " + spring + " --max-cells 0",
         "certify " + spring + " --json --json", "certify " + spring + " --bogus",
         std::string("certify /nonexistent/file.json"),
-        // A parameter-dependent P on a polytope whose weights move arbitrarily fast.
-        "certify " + ProblemPath("catalog/feasp_polytope.json") + " --lyapunov affine",
         "certify " + spring + " --polya -1", "certify " + spring + " --whole-set bernstein",
         // The box Polya conditions need a polynomial A over a box.
         "certify " + spring + " --whole-set polya --table " + ProblemPath("gridded_pitch_axis_table.json"),

@@ -191,9 +191,15 @@ TEST(CertifyTest, RicherClassesNeverReportLess) {
 TEST(CertifyTest, RejectsBadOptionsAndUnsupportedClasses) {
   const LpvProblem problem = LoadProblemFile(std::string(LPV_SOURCE_DIR) + "/problems/polytope_two_vertex.json");
   auto solver = MakeIpoptSolver();
-  // A parameter-dependent P on a polytope needs a bounded simplex_rate.
+  // A parameter-dependent P on a polytope whose weights move arbitrarily
+  // fast is constant in them, as a box parameter's would be (issue 24 item
+  // 7: it was refused): the constant class's certificate, said so.
   const LpvProblem fast = LoadProblemFile(std::string(LPV_SOURCE_DIR) + "/problems/catalog/feasp_polytope.json");
-  EXPECT_THROW(CertifyModel(fast.model, *solver, Options("affine")), InputError);
+  const CertifyReport affine = CertifyModel(fast.model, *solver, Options("affine"));
+  const CertifyReport constant = CertifyModel(fast.model, *solver, Options("constant"));
+  EXPECT_EQ(affine.verdict, constant.verdict);
+  EXPECT_EQ(affine.basis.size(), 1u);
+  EXPECT_NE(affine.method.find("constant in the weights"), std::string::npos) << affine.method;
   CertifyOptions bad;
   bad.decay_rate = -0.1;
   EXPECT_THROW(CertifyModel(problem.model, *solver, bad), InputError);

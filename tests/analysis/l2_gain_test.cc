@@ -146,12 +146,19 @@ TEST(L2GainTest, RejectsModelsWithoutChannelsAndBadOptions) {
   auto solver = MakeIpoptSolver();
   const LpvProblem grid = LoadProblemFile(std::string(LPV_SOURCE_DIR) + "/problems/gridded_pitch_axis.json");
   EXPECT_THROW(L2GainModel(grid.model, *solver, {}), InputError);
-  // A parameter-dependent P on a polytope whose weights move arbitrarily fast.
+  // A parameter-dependent P on a polytope whose weights move arbitrarily
+  // fast is constant in them (as a box parameter with an unbounded rate):
+  // the same certificate as the constant class, said so.
   const LpvProblem poly = ParseProblem(R"({"format": "lpv-problem/1", "name": "fast",
       "A": {"vertices": [[[-1, 0], [0, -2]], [[-2, 1], [0, -1]]]}, "B": [[1], [0]], "C": [[0, 1]]})", "fast");
   L2GainOptions affine;
   affine.lyapunov = LyapunovClass::Parse("affine");
-  EXPECT_THROW(L2GainModel(poly.model, *solver, affine), InputError);
+  const L2GainReport fast = L2GainModel(poly.model, *solver, affine);
+  const L2GainReport constant = L2GainModel(poly.model, *solver, {});
+  EXPECT_EQ(fast.verdict, constant.verdict) << fast.summary;
+  EXPECT_EQ(fast.basis.size(), 1u);
+  EXPECT_EQ(fast.gamma, constant.gamma);
+  EXPECT_NE(fast.summary.find("constant in the weights"), std::string::npos) << fast.summary;
   L2GainOptions bad;
   bad.slack = 0.0;
   EXPECT_THROW(L2GainModel(poly.model, *solver, bad), InputError);

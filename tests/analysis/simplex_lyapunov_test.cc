@@ -125,7 +125,9 @@ TEST(SimplexLyapunovTest, LargestCertifiedRateAgreesAcrossBackendsAndPolyaOrders
 TEST(SimplexLyapunovTest, UnboundedWeightRatesNeedTheConstantClass) {
   auto solver = MakeIpoptSolver();
   const LpvProblem p = LoadProblemFile(std::string(LPV_SOURCE_DIR) + "/problems/catalog/feasp_polytope.json");
-  EXPECT_THROW(CertifyModel(p.model, *solver, Affine()), InputError);
+  // CertifyPolytope itself refuses; CertifyModel takes P constant in the
+  // weights (certify_test.cc).
+  EXPECT_THROW(CertifyPolytope(p.model, *solver, Affine()), InputError);
   CertifyOptions bad = Affine();
   bad.polya_order = -1;
   EXPECT_THROW(CertifyModel(Oscillator(5.0, "1"), *solver, bad), InputError);

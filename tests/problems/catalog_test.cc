@@ -61,6 +61,10 @@ TEST(CatalogTest, RolmipMassSpringQuadraticHinfBound) {
     EXPECT_EQ(r.guarantee, CertificateGuarantee::kWholeSetConvexity);
     EXPECT_NEAR(r.gamma_lmi, published, 5e-5) << solver->name();
     EXPECT_GE(r.gamma, r.gamma_lmi);
+    // Vertex convexity covers the whole set already at gamma_lmi: the slack
+    // is bisected to the solvers' resolution (issue 24 item 7; 2.8713, 1 %
+    // above, was reported), within the bisection's tolerance 1e-6.
+    EXPECT_LE(r.gamma, r.gamma_lmi * (1.0 + 2e-6)) << solver->name() << ": " << r.summary;
   }
   // The published worst frozen norm, at m1 = 1.5, m2 = 1.25, c0 = 1, by an
   // independent frequency sweep; every bound must lie above it.
@@ -143,6 +147,9 @@ TEST(CatalogTest, LpvtoolsRateBoundedGainHoldsOverTheWholeLoopBySecondOrderBound
   auto solver = MakeIpoptSolver();
   L2GainOptions basis;
   basis.lyapunov = LyapunovClass::Parse("basis:p,p^2,1/p,sqrt(p)");
+  // 1 % in gamma: each bisection step costs a refinement of ~4000 cells
+  // here (16 s at the default 1e-6, 5 s at 1e-2).
+  basis.gamma_tolerance = 1e-2;
   const L2GainReport r = L2GainModel(e.problem.model, *solver, basis);
   ASSERT_EQ(r.verdict, Verdict::kFeasible) << r.summary;
   EXPECT_EQ(r.guarantee, CertificateGuarantee::kWholeSetRefinement) << r.summary;
