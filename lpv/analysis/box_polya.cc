@@ -536,6 +536,7 @@ CertifyReport CertifyBoxPolynomialScaled(const std::vector<PolynomialTerm>& term
       report.verdict = Verdict::kInfeasible;
       report.lmi_verdict = v;
       report.samples = samples;
+      report.infeasibility_certificate = solution.lmi_duals;
     }
   }
   report.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

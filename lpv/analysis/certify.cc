@@ -97,6 +97,7 @@ RoundOutcome SolveRound(const MatrixFunction& A, const LyapunovBasis& basis,
     } else if (report->lmi_verdict.verdict == Verdict::kInfeasible) {
       report->verdict = Verdict::kInfeasible;
       report->guarantee = CertificateGuarantee::kNone;
+      report->infeasibility_certificate = second.lmi_duals;
       report->note = "no Lyapunov function of the class with a condition ratio below " +
                      FormatNumber(report->lmi_verdict.certificate.certified_radius) + " exists at the " +
                      std::to_string(samples.size()) + " sample point" + (samples.size() == 1 ? "" : "s");

@@ -227,6 +227,10 @@ struct CertifyReport {
   /// Unknown or infeasible: what the verdict rests on (one phrase; may be
   /// empty).
   std::string note;
+  /// Infeasible: the verified certificate, one matrix per LMI of the
+  /// feasibility form at `samples` (BuildLyapunovLmi kFeasibility, in the
+  /// scaled problem), so that an evidence package can be re-checked.
+  std::vector<Eigen::MatrixXd> infeasibility_certificate;
   FrozenAnalysis frozen;
   LyapunovClass lyapunov;
   LyapunovBasis basis;

@@ -152,6 +152,16 @@ Json CertifyReportJson(const CertifyReport& report, double decay) {
     // -Vdot >= I at the samples, in the scale-free form) with coefficients
     // of norm below this: every condition ratio below it.
     j["infeasibility_radius"] = NumberOrNull(report.lmi_verdict.certificate.certified_radius);
+    if (!report.infeasibility_certificate.empty()) {
+      // The certificate itself, of the feasibility form of the class at the
+      // samples in the scaled problem (basis as for a P, no P).
+      Json c = CertificateJson(report.basis, {});
+      c.erase("P");
+      Json z = Json::array();
+      for (const Eigen::MatrixXd& m : report.infeasibility_certificate) z.push_back(MatrixJson(m));
+      c["Z"] = z;
+      j["infeasibility_certificate"] = c;
+    }
   }
   if (!report.note.empty()) j["note"] = report.note;
   j["lmi_check"] = report.lmi_verdict.summary;

@@ -11,6 +11,7 @@
 
 #include "lpv/analysis/box_polya.h"
 #include "lpv/analysis/certify_json.h"
+#include "lpv/analysis/lyapunov_lmi.h"
 #include "lpv/analysis/problem_scaling.h"
 #include "lpv/analysis/symmetric_eigen.h"
 #include "lpv/analysis/sample_points.h"
@@ -20,6 +21,7 @@
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
 #include "lpv/core/sha256.h"
+#include "lpv/lmi/verdict.h"
 
 #ifndef LPV_VERSION_STRING
 #define LPV_VERSION_STRING "unknown"
@@ -89,6 +91,33 @@ Eigen::VectorXd VectorFrom(const nlohmann::json& j, const std::string& source, c
     v(static_cast<Eigen::Index>(i)) = j[i].get<double>();
   }
   return v;
+}
+
+// The Lyapunov basis of a recorded certificate (P's or Z's): "basis",
+// "offset", "scale", optional "functions", "mix" and "shift".
+void ReadBasis(const nlohmann::json& c, const ParameterSet& parameters, const std::string& path,
+               const std::string& field, LyapunovBasis* basis) {
+  basis->exponents = c.at("basis").get<std::vector<std::vector<int>>>();
+  basis->offset = VectorFrom(c.at("offset"), path, field + ".offset");
+  basis->scale = VectorFrom(c.at("scale"), path, field + ".scale");
+  const std::size_t d = static_cast<std::size_t>(basis->offset.size());
+  basis->depends.assign(d, false);
+  for (const auto& e : basis->exponents) {
+    if (e.size() != d) ThrowInputError(path, field + ".basis", "exponent vector of the wrong length");
+    for (std::size_t j = 0; j < d; ++j) basis->depends[j] = basis->depends[j] || e[j] > 0;
+  }
+  if (c.contains("functions")) {
+    for (const auto& f : c.at("functions")) {
+      basis->functions.push_back(MakeBasisFunction(f.get<std::string>(), parameters, path));
+      for (std::size_t j = 0; j < d && j < parameters.size(); ++j) {
+        basis->depends[j] = basis->depends[j] || basis->functions.back().value.DependsOn(j);
+      }
+    }
+  }
+  if (c.contains("mix")) {
+    basis->mix = MatrixFrom(c.at("mix"), path, field + ".mix");
+    basis->shift = VectorFrom(c.at("shift"), path, field + ".shift");
+  }
 }
 
 void WriteBytes(const std::filesystem::path& path, const std::string& bytes) {
@@ -191,8 +220,9 @@ EvidencePackage ReadEvidence(const std::string& dir) {
       const std::string digest = Sha256Hex(file.bytes);
       const std::string recorded = f.at("sha256").get<std::string>();
       if (digest != recorded) {
-        ThrowInputError(path, "files[" + name + "].sha256",
-                        "checksum mismatch: the file has " + digest + ", the package records " + recorded);
+        throw ChecksumMismatch(InputErrorMessage(path, "files[" + name + "].sha256",
+                                                 "checksum mismatch: the file has " + digest +
+                                                     ", the package records " + recorded));
       }
       package.files.push_back(std::move(file));
     }
@@ -211,29 +241,15 @@ EvidencePackage ReadEvidence(const std::string& dir) {
     package.guarantee = result.at("guarantee").get<std::string>();
     package.margin = result.at("margin").get<double>();
     package.decay = result.at("decay").get<double>();
+    if (result.contains("scaling")) {
+      const nlohmann::json& sc = result.at("scaling");
+      package.scaling.time_scale = sc.at("time_scale").get<double>();
+      package.scaling.state_scale = VectorFrom(sc.at("state_scale"), path, "result.scaling.state_scale");
+      package.scaling.reference_rate = sc.value("reference_rate", 0.0);
+    }
     if (package.verdict == "feasible") {
       const nlohmann::json& c = result.at("certificate");
-      package.basis.exponents = c.at("basis").get<std::vector<std::vector<int>>>();
-      package.basis.offset = VectorFrom(c.at("offset"), path, "certificate.offset");
-      package.basis.scale = VectorFrom(c.at("scale"), path, "certificate.scale");
-      const std::size_t d = static_cast<std::size_t>(package.basis.offset.size());
-      package.basis.depends.assign(d, false);
-      for (const auto& e : package.basis.exponents) {
-        if (e.size() != d) ThrowInputError(path, "certificate.basis", "exponent vector of the wrong length");
-        for (std::size_t j = 0; j < d; ++j) package.basis.depends[j] = package.basis.depends[j] || e[j] > 0;
-      }
-      if (c.contains("functions")) {
-        for (const auto& f : c.at("functions")) {
-          package.basis.functions.push_back(MakeBasisFunction(f.get<std::string>(), package.parameters, path));
-          for (std::size_t j = 0; j < d && j < package.parameters.size(); ++j) {
-            package.basis.depends[j] = package.basis.depends[j] || package.basis.functions.back().value.DependsOn(j);
-          }
-        }
-      }
-      if (c.contains("mix")) {
-        package.basis.mix = MatrixFrom(c.at("mix"), path, "certificate.mix");
-        package.basis.shift = VectorFrom(c.at("shift"), path, "certificate.shift");
-      }
+      ReadBasis(c, package.parameters, path, "certificate", &package.basis);
       for (const auto& m : c.at("P")) package.P.push_back(MatrixFrom(m, path, "certificate.P"));
       if (package.P.size() != package.basis.size()) {
         ThrowInputError(path, "certificate.P", "one matrix per basis term is required");
@@ -249,18 +265,109 @@ EvidencePackage ReadEvidence(const std::string& dir) {
           for (const auto& m : row) package.rate_slack.X.back().push_back(MatrixFrom(m, path, "certificate.rate_slack.X"));
         }
       }
-      if (result.contains("scaling")) {
-        const nlohmann::json& sc = result.at("scaling");
-        package.scaling.time_scale = sc.at("time_scale").get<double>();
-        package.scaling.state_scale = VectorFrom(sc.at("state_scale"), path, "result.scaling.state_scale");
-        package.scaling.reference_rate = sc.value("reference_rate", 0.0);
-      }
+    } else if (package.verdict == "infeasible" && result.contains("infeasibility_certificate")) {
+      const nlohmann::json& c = result.at("infeasibility_certificate");
+      ReadBasis(c, package.parameters, path, "infeasibility_certificate", &package.basis);
+      for (const auto& m : c.at("Z")) package.Z.push_back(MatrixFrom(m, path, "infeasibility_certificate.Z"));
+      const nlohmann::json& radius = result.at("infeasibility_radius");
+      package.infeasibility_radius = radius.is_number() ? radius.get<double>() : 0.0;
+      for (const auto& s : doc.at("samples")) package.samples.push_back(VectorFrom(s, path, "samples"));
     }
   } catch (const nlohmann::json::exception& e) {
     ThrowInputError(path, "", std::string("malformed evidence document: ") + e.what());
   }
   return package;
 }
+
+namespace {
+
+// The re-check of an infeasibility certificate: the feasibility form of the
+// recorded class (BuildLyapunovLmi kFeasibility: P(rho_s) >= I and
+// -(A'P + PA + dP/dt + 2 alpha P) >= I at every sample and rate vertex) is
+// rebuilt from the system in the recorded scale-free form, at the recorded
+// samples, which must lie in the parameter set (a certificate at points
+// outside it would say nothing about the set), with the rate vertices
+// recomputed from the system; the recorded Z must pass
+// CheckInfeasibilityCertificate at the resolution of stability verdicts.
+EvidenceCheck RecheckInfeasible(const EvidencePackage& package, const EvidenceSystem& system,
+                                const MatrixFunction& A, double sigma, double decay) {
+  EvidenceCheck check;
+  auto fail = [&](const std::string& why) {
+    check.passed = false;
+    check.summary = "NOT verified: " + why;
+    return check;
+  };
+  const std::size_t d = A.dims();
+  if (package.samples.empty()) return fail("the infeasibility certificate lists no sample points");
+  for (const Eigen::VectorXd& s : package.samples) {
+    if (static_cast<std::size_t>(s.size()) != d || !s.allFinite()) {
+      return fail("a recorded sample point does not have " + std::to_string(d) + " finite coordinates");
+    }
+    if (system.polytope) {
+      if ((s.array() < 0.0).any() || std::abs(s.sum() - 1.0) > 8.0 * std::numeric_limits<double>::epsilon() * d) {
+        return fail("a recorded sample point is not in the simplex of the weights");
+      }
+    } else {
+      for (std::size_t j = 0; j < d; ++j) {
+        const double v = s(static_cast<Eigen::Index>(j));
+        if (v < system.parameters[j].min() || v > system.parameters[j].max()) {
+          return fail("a recorded sample point is outside the range of '" + system.parameters[j].name() + "'");
+        }
+      }
+    }
+  }
+  std::vector<Eigen::VectorXd> rates;
+  if (system.polytope) {
+    for (const auto& e : package.basis.exponents) {
+      for (int k : e) {
+        if (k != 0) return fail("an infeasibility certificate on a polytope is re-checked for a constant P only");
+      }
+    }
+    rates = {Eigen::VectorXd::Zero(static_cast<Eigen::Index>(d))};
+  } else {
+    for (std::size_t j = 0; j < d; ++j) {
+      if (package.basis.depends[j] && !system.parameters[j].rate().bounded()) {
+        return fail("P depends on a parameter whose rate is unbounded");
+      }
+    }
+    rates = RateVertices(package.basis, ScaleRates(system.parameters, sigma));
+  }
+  LyapunovLmiOptions lmi_options;
+  lmi_options.form = LyapunovLmiOptions::Form::kFeasibility;
+  lmi_options.decay_rate = decay;
+  LyapunovLmi lmi;
+  CertificateCheck c;
+  try {
+    lmi = BuildLyapunovLmi(A, package.basis, package.samples, rates, lmi_options);
+    if (package.Z.size() != lmi.problem.lmis().size()) {
+      return fail("the certificate has " + std::to_string(package.Z.size()) + " matrices, the rebuilt LMI " +
+                  std::to_string(lmi.problem.lmis().size()) + " blocks");
+    }
+    c = CheckInfeasibilityCertificate(lmi.problem, package.Z, StabilityVerdictOptions());
+  } catch (const InputError& e) {
+    return fail(std::string("the certificate does not fit the system: ") + e.what());
+  }
+  check.passed = c.passed;
+  check.margin = c.certified_radius;
+  if (!c.passed) {
+    return fail("the recorded certificate does not exclude the class at the " + std::to_string(package.samples.size()) +
+                " recorded sample points: " + c.reason);
+  }
+  std::ostringstream s;
+  s << "verified infeasible: no Lyapunov function of the class with a condition ratio below "
+    << FormatNumber(c.certified_radius) << " exists at the " << package.samples.size() << " recorded sample point"
+    << (package.samples.size() == 1 ? "" : "s") << " (certificate c = " << FormatNumber(c.constant) << ", "
+    << lmi.problem.lmis().size() << " blocks)";
+  if (c.passed && std::abs(c.certified_radius - package.infeasibility_radius) >
+                      1e-9 * std::max(1.0, std::abs(c.certified_radius))) {
+    return fail("the recorded infeasibility radius " + FormatNumber(package.infeasibility_radius) +
+                " differs from the recomputed " + FormatNumber(c.certified_radius));
+  }
+  check.summary = s.str();
+  return check;
+}
+
+}  // namespace
 
 EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSystem& system) {
   EvidenceCheck check;
@@ -269,9 +376,11 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
     check.summary = "NOT verified: " + why;
     return check;
   };
-  if (package.verdict != "feasible") {
-    check.summary = "the package records no certificate (verdict " + package.verdict + ")";
-    return check;
+  if (package.verdict != "feasible" && package.verdict != "infeasible") {
+    return fail("the package records verdict '" + package.verdict + "': there is no certificate to re-check");
+  }
+  if (package.verdict == "infeasible" && package.Z.empty()) {
+    return fail("the package records verdict 'infeasible' without its certificate (written by an older lpv)");
   }
   if (!system.A) return fail("no system");
   const MatrixFunction& A_given = *system.A;
@@ -322,7 +431,10 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
   }
   // The certificate's data.
   const Eigen::Index n = A_given.rows();
-  if (package.basis.size() == 0 || package.P.size() != package.basis.size()) return fail("one P_k per basis term is required");
+  const bool infeasible = package.verdict == "infeasible";
+  if (package.basis.size() == 0 || (!infeasible && package.P.size() != package.basis.size())) {
+    return fail("one P_k per basis term is required");
+  }
   for (const Eigen::MatrixXd& P : package.P) {
     if (P.rows() != n || P.cols() != n || !P.allFinite() ||
         (P - P.transpose()).cwiseAbs().maxCoeff() > 1e-12 * std::max(1.0, P.cwiseAbs().maxCoeff())) {
@@ -348,6 +460,7 @@ EvidenceCheck RecheckEvidence(const EvidencePackage& package, const EvidenceSyst
     return fail("invalid basis coordinates");
   }
   const nlohmann::json& settings = package.document.at("settings");
+  if (infeasible) return RecheckInfeasible(package, system, A, sigma, decay);
   WholeSetCheckOptions options;
   options.max_cells = settings.value("max_cells", options.max_cells);
   options.margin_fraction = settings.value("margin_fraction", options.margin_fraction);

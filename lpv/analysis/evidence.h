@@ -24,6 +24,7 @@
 #include "lpv/analysis/certify.h"
 #include "lpv/analysis/matrix_function.h"
 #include "lpv/analysis/problem_scaling.h"
+#include "lpv/core/error.h"
 #include "lpv/model/parameter.h"
 #include "lpv/model/parameter_matrix.h"
 
@@ -54,6 +55,14 @@ void WriteEvidence(const std::string& dir, const EvidenceRequest& request, const
                    const CertifyOptions& options, const ParameterSet& parameters,
                    const std::vector<std::vector<double>>& axes, std::size_t polytope_vertices);
 
+/// A copied file whose content no longer has the recorded SHA-256: the
+/// package does not check out (`lpv verify` reports it as not verified,
+/// exit 3, unlike a package that cannot be read at all).
+class ChecksumMismatch : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// A package read back, checksums checked.
 struct EvidencePackage {
   nlohmann::json document;  ///< evidence.json
@@ -72,6 +81,12 @@ struct EvidencePackage {
   /// The scale-free form the certificate was found and is checked in (as
   /// recorded; identity for packages without one).
   ProblemScaling scaling;
+  /// Infeasible verdicts: the certificate (one matrix per LMI of the
+  /// feasibility form at `samples`, in the scale-free form), the sample
+  /// points it was found at and the radius it was recorded to exclude.
+  std::vector<Eigen::MatrixXd> Z;
+  std::vector<Eigen::VectorXd> samples;
+  double infeasibility_radius = 0.0;
   /// The polytope certificate's rate slack, when it has one.
   bool has_rate_slack = false;
   SimplexRateSlack rate_slack;
@@ -80,8 +95,9 @@ struct EvidencePackage {
 };
 
 /// Reads `dir`/evidence.json and every file it lists. Throws InputError for
-/// a missing or malformed document, a missing file, or a checksum that does
-/// not match (the message names the file and both digests).
+/// a missing or malformed document or a missing file, ChecksumMismatch (an
+/// InputError) for a checksum that does not match (the message names the
+/// file and both digests).
 EvidencePackage ReadEvidence(const std::string& dir);
 
 /// The system a package is re-checked against, rebuilt by the caller from
@@ -114,6 +130,15 @@ struct EvidenceSystem {
 ///    the model's simplex_rate);
 ///  - the check runs with the recorded max_cells and margin_fraction, and
 ///    its margin must equal the recorded one (to 1e-9 relative).
+/// An infeasible verdict is re-checked too: the feasibility form of the
+/// recorded class (BuildLyapunovLmi kFeasibility) is rebuilt from the system
+/// at the recorded samples, which must lie in the parameter set, with rate
+/// vertices recomputed from the system, and the recorded Z must pass
+/// CheckInfeasibilityCertificate with StabilityVerdictOptions(); `margin` is
+/// then the certified radius (every condition ratio below it is excluded)
+/// and must equal the recorded infeasibility_radius (1e-9 relative).
+/// Any other recorded verdict (unknown) does not pass: there is nothing to
+/// re-check.
 struct EvidenceCheck {
   bool passed = false;
   double margin = 0.0;  ///< recomputed (cell bound, vertex or coefficient minimum)

@@ -7,9 +7,12 @@
 //
 // Prints "verified: ..." or "NOT verified: ..."; --json prints "verified"
 // (bool), "summary", "recorded_verdict", "recorded_margin", "margin"
-// (recomputed), "cells", "subject", "files" (names and checksums).
-// Exit status 0 whenever the package could be read (whatever the outcome);
-// 2 for a missing or malformed package or a checksum mismatch. The
+// (recomputed; for an infeasible verdict the certified radius, also as
+// "infeasibility_radius"), "cells", "subject", "files" (names and checksums).
+// Both feasible and infeasible verdicts are re-checked.
+// Exit status (one contract): 0 when the package checks out; 3 when it
+// does not (a certificate that fails, a checksum mismatch, a recorded
+// verdict with no certificate); 2 for a missing or malformed package. The
 // checksums are stored in evidence.json, which is not signed: they catch
 // corrupted or swapped inputs; the printed digest of evidence.json is what
 // to compare with a copy kept elsewhere.
@@ -88,38 +91,54 @@ int RunVerify(const Args& args) {
   const ParsedOptions parsed(args, {"--json"}, {}, kUsage);
   parsed.RequirePositional(1, "DIR");
   const std::string& dir = parsed.positional()[0];
-  const EvidencePackage package = ReadEvidence(dir);
+  const bool json = parsed.Flag("--json");
+  EvidencePackage package;
   EvidenceCheck check;
-  if (package.verdict == "feasible") {
-    check = RecheckEvidence(package, RebuildSystem(package, dir));
-  } else {
-    check.summary = "the package records verdict '" + package.verdict + "': there is no certificate to re-check";
+  bool readable = true;
+  try {
+    package = ReadEvidence(dir);
+  } catch (const ChecksumMismatch& e) {
+    // The package exists and is well formed but a copied input changed: it
+    // does not check out (exit 3), like a certificate that fails.
+    readable = false;
+    check.summary = std::string("NOT verified: ") + e.what();
   }
-  if (parsed.Flag("--json")) {
+  if (readable) {
+    // Feasible and infeasible verdicts are re-checked; anything else
+    // (unknown) has no certificate and does not pass.
+    check = RecheckEvidence(package, RebuildSystem(package, dir));
+  }
+  const std::string digest = Sha256Hex(ReadInputFile(dir + "/evidence.json", "evidence document"));
+  const int status = check.passed ? 0 : kExitNotCertified;
+  if (json) {
     nlohmann::ordered_json j;
     j["verified"] = check.passed;
     j["summary"] = check.summary;
-    j["recorded_verdict"] = package.verdict;
-    j["recorded_margin"] = package.margin;
+    j["recorded_verdict"] = readable ? nlohmann::ordered_json(package.verdict) : nlohmann::ordered_json(nullptr);
+    j["recorded_margin"] = readable ? nlohmann::ordered_json(package.margin) : nlohmann::ordered_json(nullptr);
     j["margin"] = check.margin;
+    if (readable && package.verdict == "infeasible") j["infeasibility_radius"] = check.margin;
     j["cells"] = check.cells;
-    j["subject"] = package.subject;
-    j["evidence_sha256"] = Sha256Hex(ReadInputFile(dir + "/evidence.json", "evidence document"));
+    j["subject"] = readable ? nlohmann::ordered_json(package.subject) : nlohmann::ordered_json(nullptr);
+    j["evidence_sha256"] = digest;
     nlohmann::ordered_json files = nlohmann::ordered_json::array();
     for (const EvidenceFile& f : package.files) files.push_back({{"name", f.name}, {"sha256", Sha256Hex(f.bytes)}});
     j["files"] = files;
     std::cout << j.dump() << "\n";
-    return 0;
+    return status;
   }
-  std::cout << "verify " << dir << ": checksums of " << package.files.size() << " file"
-            << (package.files.size() == 1 ? "" : "s") << " match; " << check.summary << "\n";
-  std::cout << "  recorded: verdict " << package.verdict << ", margin " << package.margin << "\n";
+  if (readable) {
+    std::cout << "verify " << dir << ": checksums of " << package.files.size() << " file"
+              << (package.files.size() == 1 ? "" : "s") << " match; " << check.summary << "\n";
+    std::cout << "  recorded: verdict " << package.verdict << ", margin " << package.margin << "\n";
+  } else {
+    std::cout << "verify " << dir << ": " << check.summary << "\n";
+  }
   // The checksums live in evidence.json itself: they catch corrupted or
   // swapped inputs, not a forged package; compare this digest with a copy
   // of it kept elsewhere.
-  std::cout << "  evidence.json sha256 " << Sha256Hex(ReadInputFile(dir + "/evidence.json", "evidence document"))
-            << "\n";
-  return 0;
+  std::cout << "  evidence.json sha256 " << digest << "\n";
+  return status;
 }
 
 }  // namespace lpv::cli

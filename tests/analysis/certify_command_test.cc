@@ -222,7 +222,9 @@ TEST(CertifyCommandTest, BoxPolyaConditionsCertifyWithoutSamplingAndReverify) {
   nlohmann::json doc = nlohmann::json::parse(testing_support::ReadTextFile(dir + "/evidence.json"));
   doc["result"]["certificate"]["P"][0][0][0] = -10.0;
   std::ofstream(dir + "/evidence.json") << doc.dump();
-  const nlohmann::json tampered = nlohmann::json::parse(RunLpv("verify " + dir + " --json").out);
+  const CliResult tv = RunLpv("verify " + dir + " --json");
+  EXPECT_EQ(tv.status, 3);
+  const nlohmann::json tampered = nlohmann::json::parse(tv.out);
   EXPECT_FALSE(tampered["verified"].get<bool>()) << tampered.dump();
   const std::string why = tampered["summary"].get<std::string>();
   EXPECT_NE(why.find("NOT verified by"), std::string::npos) << why;

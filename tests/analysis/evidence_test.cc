@@ -1,8 +1,10 @@
 // Evidence packages (lpv/analysis/evidence.h, `lpv certify --evidence`,
 // `lpv verify`): a package written by certify re-verifies without solving,
 // its checksums agree with sha256sum, and every kind of tampering is caught:
-// a changed input file (checksum mismatch, exit 2), a changed certificate
-// (re-check fails), a package directory that already holds files (refused).
+// a changed input file (checksum mismatch) and a changed certificate (the
+// re-check fails) both exit 3 (one contract: non-zero whenever a package
+// does not check out), a package directory that already holds files is
+// refused, and infeasible verdicts are re-checked like feasible ones.
 #include "lpv/analysis/evidence.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -33,10 +36,13 @@ std::string FreshDir(const std::string& name) {
   return dir;
 }
 
+// `lpv verify DIR --json`; the exit status must agree with "verified": 0
+// when the package checks out, 3 when it does not.
 nlohmann::json VerifyJson(const std::string& dir) {
   const auto r = RunLpv("verify " + dir + " --json");
-  EXPECT_EQ(r.status, 0) << r.err;
-  return nlohmann::json::parse(r.out);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(r.status, j.at("verified").get<bool>() ? 0 : 3) << r.err << r.out;
+  return j;
 }
 
 TEST(EvidenceTest, FilePackageReverifiesAndRecordsChecksums) {
@@ -105,10 +111,61 @@ TEST(EvidenceTest, LessonAndPolytopePackagesReverify) {
   const nlohmann::json p = VerifyJson(polya);
   EXPECT_TRUE(p["verified"].get<bool>()) << p.dump();
   EXPECT_NE(p["summary"].get<std::string>().find("Polya"), std::string::npos);
-  // An infeasible verdict has nothing to re-check: verified is false.
-  const std::string none = FreshDir("ev_none");
-  ASSERT_EQ(RunLpv("certify " + ProblemPath("polytope_two_vertex.json") + " --evidence " + none).status, 0);
-  EXPECT_FALSE(VerifyJson(none)["verified"].get<bool>());
+}
+
+// An infeasible verdict is re-checked too: its certificate against the
+// feasibility form rebuilt from the copied model at the recorded samples.
+TEST(EvidenceTest, InfeasibleVerdictsAreRecheckedAndTamperingIsCaught) {
+  // A polytope (constant P) and a box whose affine P takes k constant
+  // (unbounded rate): both have no common quadratic Lyapunov function.
+  for (const char* model : {"polytope_two_vertex.json", "catalog/interval_stiffness_oscillator.json"}) {
+    const std::string dir = FreshDir("ev_none");
+    const auto c = RunLpv("certify " + ProblemPath(model) + " --evidence " + dir + " --json");
+    ASSERT_EQ(c.status, 0) << c.err;
+    const nlohmann::json certified = nlohmann::json::parse(c.out);
+    ASSERT_EQ(certified["verdict"], "infeasible") << model;
+    ASSERT_TRUE(certified.contains("infeasibility_certificate")) << model;
+    const nlohmann::json v = VerifyJson(dir);
+    EXPECT_TRUE(v["verified"].get<bool>()) << v.dump();
+    EXPECT_EQ(v["recorded_verdict"], "infeasible");
+    EXPECT_EQ(v["infeasibility_radius"].get<double>(), certified["infeasibility_radius"].get<double>());
+    EXPECT_GE(v["infeasibility_radius"].get<double>(), 1e10);  // kStabilityResolution
+    const nlohmann::json original = nlohmann::json::parse(ReadTextFile(dir + "/evidence.json"));
+    auto tampered = [&](const std::function<void(nlohmann::json&)>& edit) {
+      nlohmann::json doc = original;
+      edit(doc);
+      std::ofstream(dir + "/evidence.json") << doc.dump(2);
+      return VerifyJson(dir);
+    };
+    // Z replaced by identities: the theorem of alternatives excludes only
+    // a small radius, far below the resolution of stability verdicts.
+    const nlohmann::json identity = tampered([](nlohmann::json& doc) {
+      for (auto& z : doc["result"]["infeasibility_certificate"]["Z"]) {
+        for (std::size_t i = 0; i < z.size(); ++i) {
+          for (std::size_t j = 0; j < z[i].size(); ++j) z[i][j] = i == j ? 1.0 : 0.0;
+        }
+      }
+    });
+    EXPECT_FALSE(identity["verified"].get<bool>()) << identity.dump();
+    EXPECT_NE(identity["summary"].get<std::string>().find("does not exclude"), std::string::npos) << identity.dump();
+    // One block fewer: it no longer fits the rebuilt LMI.
+    EXPECT_FALSE(tampered([](nlohmann::json& doc) {
+      doc["result"]["infeasibility_certificate"]["Z"].erase(0);
+    })["verified"].get<bool>());
+    // A sample moved outside the set: a certificate there says nothing.
+    EXPECT_FALSE(tampered([](nlohmann::json& doc) {
+      auto& s = doc["samples"][0];
+      s[0] = s[0].get<double>() + 100.0;
+    })["verified"].get<bool>());
+    // An inflated radius.
+    EXPECT_FALSE(tampered([](nlohmann::json& doc) {
+      doc["result"]["infeasibility_radius"] = 10.0 * doc["result"]["infeasibility_radius"].get<double>();
+    })["verified"].get<bool>());
+    // A verdict with no certificate behind it does not check out.
+    EXPECT_FALSE(tampered([](nlohmann::json& doc) { doc["result"]["verdict"] = "unknown"; })["verified"].get<bool>());
+    std::ofstream(dir + "/evidence.json") << original.dump(2);
+    EXPECT_TRUE(VerifyJson(dir)["verified"].get<bool>());
+  }
 }
 
 TEST(EvidenceTest, TamperingIsDetected) {
@@ -122,11 +179,22 @@ TEST(EvidenceTest, TamperingIsDetected) {
   }
   std::ofstream(dir + "/evidence.json") << doc.dump(2);
   EXPECT_FALSE(VerifyJson(dir)["verified"].get<bool>());
-  // A changed model file: checksum mismatch, exit status 2.
+  const auto negated = RunLpv("verify " + dir);
+  EXPECT_EQ(negated.status, 3);
+  EXPECT_NE(negated.out.find("NOT verified"), std::string::npos) << negated.out;
+  // A changed model file: checksum mismatch, not verified (exit 3, like a
+  // failing certificate; 2 is kept for a package that cannot be read).
   std::ofstream(dir + "/model.json", std::ios::app) << " ";
   const auto r = RunLpv("verify " + dir);
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("checksum mismatch"), std::string::npos) << r.err;
+  EXPECT_EQ(r.status, 3);
+  EXPECT_NE(r.out.find("checksum mismatch"), std::string::npos) << r.out;
+  const nlohmann::json j = VerifyJson(dir);
+  EXPECT_FALSE(j["verified"].get<bool>());
+  EXPECT_NE(j["summary"].get<std::string>().find("checksum mismatch"), std::string::npos) << j.dump();
+  EXPECT_THROW(ReadEvidence(dir), ChecksumMismatch);
+  // A document that is not one: exit 2.
+  std::ofstream(dir + "/evidence.json") << "{\"format\": \"lpv-evidence/1\"}";
+  EXPECT_EQ(RunLpv("verify " + dir).status, 2);
   // A package is never overwritten; a missing one is an input error.
   EXPECT_EQ(RunLpv("certify " + ProblemPath("spring.json") + " --evidence " + dir).status, 2);
   EXPECT_EQ(RunLpv("verify " + FreshDir("ev_missing")).status, 2);

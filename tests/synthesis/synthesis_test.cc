@@ -171,7 +171,11 @@ TEST(SynthesisTest, EvidencePackageOfTheSynthesisedTableVerifies) {
   EXPECT_EQ(j["subject"], "file+table");
   EXPECT_EQ(j["recorded_verdict"], "feasible");
   ASSERT_EQ(std::system(("sed -i '0,/40.0,/s//41.0,/' " + dir + "/table.json").c_str()), 0);
-  EXPECT_EQ(testing_support::RunLpv("verify " + dir).status, 2);
+  // A tampered table does not check out: exit 3, as for a failing
+  // certificate.
+  const auto tampered = testing_support::RunLpv("verify " + dir);
+  EXPECT_EQ(tampered.status, 3);
+  EXPECT_NE(tampered.out.find("checksum mismatch"), std::string::npos) << tampered.out;
   EXPECT_EQ(testing_support::RunLpv("synthesize lesson --evidence " + dir + "2").status, 2);
   EXPECT_EQ(testing_support::RunLpv("synthesize " + testing_support::ProblemPath("synthesis/polytope_two_vertex_control.json") +
                                     " --evidence " + dir + "3")
