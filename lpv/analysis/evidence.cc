@@ -16,6 +16,7 @@
 #include "lpv/analysis/symmetric_eigen.h"
 #include "lpv/analysis/sample_points.h"
 #include "lpv/analysis/simplex_lyapunov.h"
+#include "lpv/core/internal/file_format.h"
 #include "lpv/core/internal/json_text.h"
 #include "lpv/core/build_info.h"
 #include "lpv/core/error.h"
@@ -207,9 +208,7 @@ EvidencePackage ReadEvidence(const std::string& dir) {
     ThrowInputError(path, "", std::string("invalid JSON: ") + e.what());
   }
   const nlohmann::json& doc = package.document;
-  if (!doc.is_object() || doc.value("format", "") != kFormat) {
-    ThrowInputError(path, "format", std::string("expected \"") + kFormat + "\"");
-  }
+  internal::CheckFileFormat(doc, path, kFormat);
   try {
     for (const auto& f : doc.at("files")) {
       const std::string name = f.at("name").get<std::string>();

@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "lpv/core/internal/file_format.h"
 #include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
@@ -244,11 +245,11 @@ std::uint64_t RunSeed(std::uint64_t seed, std::size_t index) {
 
 Campaign ParseCampaign(const std::string& text, const std::string& source, const std::string& base_dir) {
   const Json doc = internal::ParseOrderedJsonText(text, source);
+  internal::CheckFileFormat(doc, source, "lpv-campaign/1");
   AllowKeys(doc, {"format", "name", "scenario", "nodes", "dt", "duration", "integrator", "rtol", "atol", "seed",
                   "recovery_tolerance", "criteria", "transitions", "monte_carlo", "faults", "description", "model",
                   "table", "tracked_state", "control_limit", "conditioner"},
             source, "");
-  if (doc.value("format", "") != "lpv-campaign/1") ThrowInputError(source, "format", "must be \"lpv-campaign/1\"");
   Campaign c;
   c.source = source;
   if (!doc.contains("name") || !doc.at("name").is_string() || doc.at("name").get<std::string>().empty()) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "lpv/core/error.h"
+#include "lpv/core/internal/file_format.h"
 
 namespace lpv {
 
@@ -89,9 +90,7 @@ MergedResults MergeResults(const std::vector<nlohmann::json>& documents, const s
   for (std::size_t d = 0; d < documents.size(); ++d) {
     const nlohmann::json& doc = documents[d];
     const std::string& source = sources[d];
-    if (doc.value("format", "") != "lpv-campaign-results/1") {
-      ThrowInputError(source, "format", "must be \"lpv-campaign-results/1\"");
-    }
+    internal::CheckFileFormat(doc, source, "lpv-campaign-results/1");
     const std::string name = doc.value("campaign", "");
     const std::size_t total = doc.value("runs_total", std::size_t{0});
     if (d == 0) {

@@ -17,18 +17,29 @@
 // states, parameters, f and the linearisation at the nominal point (--json:
 // "valid", "format", "name", "parameters", "states", "f",
 // "linearisation_at_nominal").
+// An lpv-gain-table/1 file prints its grid, signal counts and nodes (--json:
+// "valid", "format", "name", "version", "grid": [{"name", "unit",
+// "points"}], "states", "inputs", "references", "nodes"); an lpv-campaign/1
+// file its scenario and runs (--json: "valid", "format", "name", "scenario",
+// "runs", "transitions", "monte_carlo", "faults", "criteria"), its model
+// and table loaded and matched as `lpv campaign` does.
+// Any other lpv format (results, evidence) is named as such and refused.
 // A malformed file throws lpv::InputError (exit status 2, message on stderr).
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "lpv/campaign/campaign.h"
 #include "lpv/cli/commands.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
+#include "lpv/core/internal/json_text.h"
 #include "lpv/falsify/nonlinear_problem_file.h"
 #include "lpv/model/problem_file.h"
+#include "lpv/schedule/gain_table.h"
 
 namespace lpv::cli {
 
@@ -269,10 +280,83 @@ int ValidateNonlinear(const NonlinearProblem& p, bool json) {
   return 0;
 }
 
+// An lpv-gain-table/1 file: its grid, signals and nodes (every check of
+// GainTable::FromJson).
+int ValidateGainTable(const GainTable& t, bool json) {
+  const std::size_t n = t.n_states(), m = t.n_inputs(), p = t.n_references();
+  if (json) {
+    nlohmann::ordered_json j;
+    j["valid"] = true;
+    j["format"] = "lpv-gain-table/1";
+    j["name"] = t.name();
+    j["version"] = t.version();
+    nlohmann::ordered_json axes = nlohmann::ordered_json::array();
+    for (const GridAxis& a : t.grid().axes()) axes.push_back({{"name", a.name}, {"unit", a.unit}, {"points", a.points}});
+    j["grid"] = axes;
+    j["states"] = n;
+    j["inputs"] = m;
+    j["references"] = p;
+    j["nodes"] = t.nodes().size();
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::cout << "valid lpv-gain-table/1 '" << t.name() << "' version " << t.version() << ": " << t.nodes().size()
+            << " nodes, K " << m << " x " << n << (p > 0 ? ", Kr " + std::to_string(m) + " x " + std::to_string(p) : "")
+            << "\n";
+  for (const GridAxis& a : t.grid().axes()) {
+    std::cout << "  axis " << a.name << (a.unit.empty() ? "" : " [" + a.unit + "]") << ": " << a.points.size()
+              << " points from " << a.points.front() << " to " << a.points.back() << "\n";
+  }
+  return 0;
+}
+
+// An lpv-campaign/1 file: every check of ParseCampaign (a model scenario's
+// model and table are loaded and matched too).
+int ValidateCampaign(const Campaign& c, bool json) {
+  std::size_t kinds[3] = {0, 0, 0};
+  for (const CampaignRun& r : c.runs) {
+    kinds[r.kind == "transition" ? 0 : r.kind == "monte_carlo" ? 1 : 2] += 1;
+  }
+  if (json) {
+    nlohmann::ordered_json j;
+    j["valid"] = true;
+    j["format"] = "lpv-campaign/1";
+    j["name"] = c.name;
+    j["scenario"] = c.scenario;
+    j["runs"] = c.runs.size();
+    j["transitions"] = kinds[0];
+    j["monte_carlo"] = kinds[1];
+    j["faults"] = kinds[2];
+    j["criteria"] = c.criteria;
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::cout << "valid lpv-campaign/1 '" << c.name << "' (" << c.scenario << " scenario): " << c.runs.size()
+            << " runs (" << kinds[0] << " transitions, " << kinds[1] << " Monte Carlo, " << kinds[2]
+            << " faults), " << c.criteria.size() << " pass criteria, dt " << c.dt << " s, duration " << c.duration
+            << " s\n";
+  return 0;
+}
+
+// The "format" of a document, or "" (the problem loader then says what is
+// wrong with it).
+std::string FormatTag(const std::string& text, const std::string& source) {
+  const nlohmann::json doc = internal::ParseJsonText(text, source);
+  if (!doc.is_object()) return "";
+  const auto it = doc.find("format");
+  return it != doc.end() && it->is_string() ? it->get<std::string>() : "";
+}
+
 int RunValidate(const Args& args) {
   const ValidateArgs parsed = ParseValidateArgs(args);
   const std::string text = ReadInputFile(parsed.path, "problem file");
-  if (IsNonlinearProblemText(text)) return ValidateNonlinear(ParseNonlinearProblem(text, parsed.path), parsed.json);
+  const std::string format = FormatTag(text, parsed.path);
+  if (format == "lpv-nonlinear/1") return ValidateNonlinear(ParseNonlinearProblem(text, parsed.path), parsed.json);
+  if (format == "lpv-gain-table/1") return ValidateGainTable(GainTable::FromJson(text, parsed.path), parsed.json);
+  if (format == "lpv-campaign/1") {
+    const std::string base = std::filesystem::path(parsed.path).parent_path().string();
+    return ValidateCampaign(ParseCampaign(text, parsed.path, base), parsed.json);
+  }
   const LpvProblem problem = ParseProblem(text, parsed.path);
   if (parsed.json) {
     PrintJson(problem, std::cout);

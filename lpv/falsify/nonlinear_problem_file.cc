@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "lpv/analysis/expression_function.h"
+#include "lpv/core/internal/file_format.h"
 #include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
@@ -124,7 +125,7 @@ bool IsNonlinearProblemText(const std::string& json_text) {
 
 NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::string& source) {
   const Json doc = Parse(json_text, source);
-  if (!doc.is_object()) ThrowInputError(source, "", "expected a JSON object at the top level");
+  internal::CheckFileFormat(doc, source, kFormat);
   static const std::set<std::string> allowed{"format", "name", "parameters", "states", "inputs", "constants", "f",
                                              "reference"};
   for (auto it = doc.begin(); it != doc.end(); ++it) {
@@ -132,9 +133,6 @@ NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::
       ThrowInputError(source, it.key(),
                       "unknown key (allowed: format, name, parameters, states, inputs, constants, f, reference)");
     }
-  }
-  if (!doc.contains("format") || !doc["format"].is_string() || doc["format"].get<std::string>() != kFormat) {
-    ThrowInputError(source, "format", "expected \"lpv-nonlinear/1\"");
   }
   NonlinearProblem p;
   p.source = source;

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "lpv/core/internal/file_format.h"
 #include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
@@ -451,7 +452,9 @@ ParameterMatrix ProblemReader::ReadParameterMatrix(const Json& j, const std::str
 }
 
 LpvProblem ProblemReader::Read(const Json& doc) {
-  if (!doc.is_object()) Fail("", "expected a JSON object at the top level", Describe(doc));
+  // The format first: a file of another lpv format is named as such, not by
+  // its first foreign key.
+  internal::CheckFileFormat(doc, source_, kFormat);
   CheckKeys(doc, "",
             {"format", "name", "parameters", "A", "B", "C", "D", "Bu", "Du", "simplex_rate", "states",
              "disturbances", "inputs", "outputs", "reference"});
@@ -460,10 +463,6 @@ LpvProblem ProblemReader::Read(const Json& doc) {
     if (!doc["reference"].is_object()) Fail("reference", "must be a JSON object", Describe(doc["reference"]));
     reference = doc["reference"].dump();
   }
-  if (!doc.contains("format")) Fail("format", "missing required key (expected \"lpv-problem/1\")");
-  const std::string format = String(doc["format"], "format");
-  if (format != kFormat)
-    Fail("format", "unsupported format (expected \"lpv-problem/1\")", Describe(doc["format"]));
 
   LpvModelData data;
   data.name = doc.contains("name") ? String(doc["name"], "name") : source_;

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lpv/core/internal/file_format.h"
 #include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
@@ -270,14 +271,7 @@ std::string GainTable::ToJson() const {
 
 GainTable GainTable::FromJson(const std::string& text, const std::string& source) {
   const Json document = internal::ParseOrderedJsonText(text, source);
-  if (!document.is_object()) {
-    ThrowInputError(source, "(document)", "expected a JSON object", document.type_name());
-  }
-  const std::string format = String(document, "format", source, "");
-  if (format != kFormat) {
-    ThrowInputError(source, "format", std::string("unsupported format, expected '") + kFormat + "'",
-                    "'" + format + "'");
-  }
+  internal::CheckFileFormat(document, source, kFormat);
   // After the format check, so that a file of another format is reported as
   // such rather than by its first foreign key.
   internal::RejectUnknownKeys(

@@ -97,4 +97,56 @@ TEST(ValidateCommandTest, UsageErrorsExitTwo) {
   EXPECT_THAT(missing.err, HasSubstr("cannot open"));
 }
 
+// Every lpv document is recognised by its "format" key before any other key
+// is looked at (issue 24 item 9: validate on a gain table said "grid:
+// unknown key"): validate checks gain tables and campaigns too, and every
+// loader given a file of another lpv format names what the file is.
+TEST(ValidateCommandTest, TablesAndCampaignsValidateAndForeignFormatsAreNamed) {
+  const std::string problems = std::string(LPV_SOURCE_DIR) + "/problems/";
+  const RunResult table = RunValidate(Quoted(problems + "gridded_pitch_axis_table.json"));
+  ASSERT_EQ(table.status, 0) << table.err;
+  EXPECT_THAT(table.out, HasSubstr("valid lpv-gain-table/1 'pitch damper' version 1: 6 nodes, K 1 x 2"));
+  EXPECT_THAT(table.out, HasSubstr("axis airspeed [m/s]: 3 points from 40 to 80"));
+  const RunResult tj = RunValidate(Quoted(problems + "gridded_pitch_axis_table.json") + " --json");
+  ASSERT_EQ(tj.status, 0) << tj.err;
+  const nlohmann::json t = nlohmann::json::parse(tj.out);
+  EXPECT_EQ(t.at("nodes"), 6);
+  EXPECT_EQ(t.at("grid").size(), 2u);
+  const RunResult campaign = RunValidate(Quoted(problems + "gridded_pitch_axis_campaign.json") + " --json");
+  ASSERT_EQ(campaign.status, 0) << campaign.err;
+  const nlohmann::json c = nlohmann::json::parse(campaign.out);
+  EXPECT_EQ(c.at("format"), "lpv-campaign/1");
+  EXPECT_EQ(c.at("scenario"), "model");
+  EXPECT_EQ(c.at("runs").get<int>(),
+            c.at("transitions").get<int>() + c.at("monte_carlo").get<int>() + c.at("faults").get<int>());
+
+  // A file of one lpv format where another is needed: named for what it
+  // is, by each loader.
+  const std::string model = Quoted(problems + "gridded_pitch_axis.json");
+  const std::string table_path = Quoted(problems + "gridded_pitch_axis_table.json");
+  struct Case {
+    std::string command;
+    std::string expected;
+  };
+  const Case cases[] = {
+      {"certify " + table_path, "this file is a gain table (\"lpv-gain-table/1\"), not \"lpv-problem/1\""},
+      {"certify " + model + " --table " + model, "this file is an LPV model (\"lpv-problem/1\"), not \"lpv-gain-table/1\""},
+      {"campaign " + model, "not \"lpv-campaign/1\""},
+      {"falsify " + table_path, "this file is a gain table"},
+  };
+  for (const Case& k : cases) {
+    const RunResult r = lpv::testing_support::RunLpv(k.command);
+    EXPECT_EQ(r.status, 2) << k.command;
+    EXPECT_THAT(r.err, HasSubstr("format: " ));
+    EXPECT_THAT(r.err, HasSubstr(k.expected)) << k.command;
+    EXPECT_THAT(r.err, ::testing::Not(HasSubstr("unknown key"))) << k.command;
+  }
+  // An evidence document given to validate, and a wrong tag.
+  const std::string foreign = TempPath("foreign.json");
+  std::ofstream(foreign) << R"({"format": "lpv-evidence/1", "files": []})";
+  EXPECT_THAT(RunValidate(Quoted(foreign)).err, HasSubstr("this file is an evidence document"));
+  std::ofstream(foreign) << R"({"grid": [], "format": "lpv-gain-table/9"})";
+  EXPECT_THAT(RunValidate(Quoted(foreign)).err, HasSubstr("format: unsupported format"));
+}
+
 }  // namespace
