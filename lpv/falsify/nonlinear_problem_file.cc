@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "lpv/analysis/expression_function.h"
+#include "lpv/core/input_limits.h"
 #include "lpv/core/internal/file_format.h"
 #include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
@@ -189,6 +190,10 @@ NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::
       if (name.empty()) ThrowInputError(source, "constants", "empty name");
       if (!value.is_number() || !std::isfinite(value.get<double>())) {
         ThrowInputError(source, field, "must be a finite number", internal::QuoteJson(value));
+      }
+      if (std::abs(value.get<double>()) > kMaxInputMagnitude) {
+        ThrowInputError(source, field, "magnitude above " + FormatNumber(kMaxInputMagnitude) + " (change the units)",
+                        internal::QuoteJson(value));
       }
       if (!names.insert(name).second) ThrowInputError(source, field, "duplicate name (of a state, parameter or input)");
       p.constant_names.push_back(name);

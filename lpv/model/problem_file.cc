@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "lpv/core/input_limits.h"
 #include "lpv/core/internal/file_format.h"
 #include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
@@ -207,6 +208,10 @@ double ProblemReader::Number(const Json& j, const std::string& field) const {
   if (j.is_number()) {
     const double value = j.get<double>();
     if (!std::isfinite(value)) Fail(field, "number is not finite", FormatNumber(value));
+    if (std::abs(value) > kMaxInputMagnitude) {
+      Fail(field, "magnitude above " + FormatNumber(kMaxInputMagnitude) + " (change the units: verdicts do not depend on them)",
+           FormatNumber(value));
+    }
     return value;
   }
   if (j.is_string() && IsNonFiniteWord(j.get<std::string>())) {

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lpv/core/input_limits.h"
 #include "lpv/core/internal/file_format.h"
 #include "lpv/core/internal/json_text.h"
 #include "lpv/core/error.h"
@@ -24,7 +25,8 @@ std::string SizeText(Eigen::Index rows, Eigen::Index cols) {
   return std::to_string(rows) + "x" + std::to_string(cols);
 }
 
-// Throws unless every entry of `m` is finite, naming the first bad entry.
+// Throws unless every entry of `m` is finite and at most kMaxInputMagnitude
+// in magnitude, naming the first bad entry.
 void CheckFinite(const std::string& source, const std::string& field, const Eigen::MatrixXd& m,
                  bool is_vector) {
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
@@ -34,6 +36,13 @@ void CheckFinite(const std::string& source, const std::string& field, const Eige
                                             : "[" + std::to_string(i) + "][" +
                                                   std::to_string(j) + "]";
         ThrowInputError(source, field + where, "entry is not finite", FormatNumber(m(i, j)));
+      }
+      if (std::abs(m(i, j)) > kMaxInputMagnitude) {
+        const std::string where = is_vector ? "[" + std::to_string(i) + "]"
+                                            : "[" + std::to_string(i) + "][" + std::to_string(j) + "]";
+        ThrowInputError(source, field + where,
+                        "magnitude above " + FormatNumber(kMaxInputMagnitude) + " (change the units)",
+                        FormatNumber(m(i, j)));
       }
     }
   }
@@ -112,7 +121,12 @@ double Number(const Json& value, const std::string& source, const std::string& f
   if (!value.is_number()) {
     ThrowInputError(source, field, "expected a number", value.type_name());
   }
-  return value.get<double>();
+  const double v = value.get<double>();
+  if (std::abs(v) > kMaxInputMagnitude) {
+    ThrowInputError(source, field, "magnitude above " + FormatNumber(kMaxInputMagnitude) + " (change the units)",
+                    FormatNumber(v));
+  }
+  return v;
 }
 
 Eigen::VectorXd ReadVector(const Json& object, const char* key, const std::string& source,

@@ -38,7 +38,9 @@ class GainTable {
   /// value or size) for: version < 1, a grid without axes or with more than
   /// kMaxScheduleDims axes, no states or no inputs (references may be empty:
   /// Kr is then m x 0), a node count different from grid.size(), any size
-  /// mismatch with states/inputs/references, or a non-finite entry.
+  /// mismatch with states/inputs/references, or a non-finite entry or one
+  /// of magnitude above kMaxInputMagnitude (1e100, lpv/core/input_limits.h:
+  /// what Save writes, Load reads).
   GainTable(std::string name, int version, RectilinearGrid grid, SignalList states,
             SignalList inputs, SignalList references, std::vector<GainNode> nodes);
 

@@ -256,6 +256,13 @@ std::vector<MalformedCase> MalformedCases() {
       {"simplex_rate without polytope",
        Variant(s, R"("D": [[0]])", R"("D": [[0]], "simplex_rate": 1)"), "simplex_rate",
        "|rate| <= 1"},
+      // --- Magnitudes (lpv/core/input_limits.h: at most 1e100, so that the
+      // analyses' products of entries stay finite; 1e200 used to pass and
+      // fail inside the LMI naming no file or field).
+      {"matrix entry above 1e100", Variant(s, "-0.5", "-1e200"), "A.affine.1[1][1]", "-1e+200"},
+      {"parameter bound above 1e100", Variant(s, R"("max": 1.0)", R"("max": 1e300)"), "parameters[0].max",
+       "1e+300"},
+      {"rate above 1e100", Variant(s, R"("rate": 0.5)", R"("rate": 2e101)"), "parameters[0].rate", "2e+101"},
       // --- Gridded.
       {"grid matrix count", Variant(kGridded, R"(, [[-6]]])", "]"), "A.grid", "5 matrices"},
       {"grid matrix size", Variant(kGridded, R"([[-6]])", R"([[-6, 0]])"), "A.grid[5]", "1x2"},

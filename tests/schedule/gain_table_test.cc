@@ -126,6 +126,13 @@ TEST(GainTableTest, RejectsNonFiniteEntries) {
     EXPECT_THAT(ErrorOf([&] { parts.Build(); }),
                 AllOf(HasSubstr("nodes[4].u_trim[2]"), HasSubstr("-inf")));
   }
+  {
+    // A table that could not be loaded back is not built either.
+    TableParts parts;
+    parts.nodes[1].K(0, 1) = -2e100;
+    EXPECT_THAT(ErrorOf([&] { parts.Build(); }),
+                AllOf(HasSubstr("nodes[1].K[0][1]"), HasSubstr("magnitude above 1e+100"), HasSubstr("-2e+100")));
+  }
 }
 
 TEST(GainTableTest, RejectsBadVersionAndEmptySignals) {
@@ -160,7 +167,7 @@ TEST(GainTableTest, JsonRoundTripIsBitExact) {
   TableParts parts;
   parts.nodes[0].K(0, 0) = -0.0;                // sign of zero survives
   parts.nodes[0].K(0, 1) = 5e-324;              // smallest subnormal
-  parts.nodes[0].K(1, 0) = 1.7976931348623157e308;
+  parts.nodes[0].K(1, 0) = 1e100;               // the largest magnitude allowed (input_limits.h)
   parts.nodes[0].K(1, 1) = 0.1 + 0.2;           // not the shortest "0.3"
   const GainTable table = parts.Build();
   const std::string path = ::testing::TempDir() + "gain_table_round_trip.json";
@@ -227,6 +234,12 @@ TEST(GainTableTest, MalformedJsonNamesTheField) {
   EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["nodes"][1]["K"][0][1] = "x"; }),
               AllOf(HasSubstr("nodes[1].K[0][1]"), HasSubstr("expected a number"),
                     HasSubstr("string")));
+  // Magnitudes above 1e100 (lpv/core/input_limits.h) are refused at load,
+  // naming the field; 1e100 itself loads.
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["nodes"][2]["K"][0][1] = 3e200; }),
+              AllOf(HasSubstr("table.json: nodes[2].K[0][1]"), HasSubstr("magnitude above 1e+100"),
+                    HasSubstr("3e+200")));
+  EXPECT_EQ(ErrorAfterEdit([](nlohmann::json& d) { d["nodes"][2]["K"][0][1] = 1e100; }), "<no error>");
   EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["nodes"][1]["K"][1] = {1.0}; }),
               AllOf(HasSubstr("nodes[1].K[1]"), HasSubstr("ragged")));
   EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["nodes"][0]["u_trim"] = 2.0; }),
