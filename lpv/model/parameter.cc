@@ -28,6 +28,12 @@ RateBound RateBound::Interval(double lo, double hi) {
     ThrowInputError("rate bound", "[lo, hi]", "rate interval needs lo <= hi",
                     "[" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
   }
+  if (lo > 0.0 || hi < 0.0) {
+    ThrowInputError("rate bound", "[lo, hi]",
+                    "a rate interval must contain 0: a parameter whose rate stays in it leaves any bounded range, "
+                    "so no schedule obeys it for all time (one that only increases has [0, hi])",
+                    "[" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
+  }
   if (lo == 0.0 && hi == 0.0) return Zero();
   if (lo == -hi) return RateBound(RateBoundKind::kSymmetric, lo, hi);
   return RateBound(RateBoundKind::kInterval, lo, hi);

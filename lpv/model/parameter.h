@@ -45,7 +45,9 @@ class RateBound {
   /// negative or not finite.
   static RateBound Symmetric(double nu);
   /// lo <= drho/dt <= hi. Throws InputError (source "rate bound") if lo or hi
-  /// is not finite or lo > hi. lo == hi != 0 (a constant rate) is allowed.
+  /// is not finite, lo > hi, or the interval excludes 0 (lo > 0 or hi < 0: a
+  /// parameter whose rate stays there leaves any bounded range in finite
+  /// time, so no schedule obeys the bound for all time).
   static RateBound Interval(double lo, double hi);
 
   RateBoundKind kind() const { return kind_; }

@@ -263,6 +263,12 @@ RateBound ProblemReader::ReadRate(const Json& j, const std::string& field) const
     const double lo = Number(j[0], field + "[0]");
     const double hi = Number(j[1], field + "[1]");
     if (lo > hi) Fail(field, "rate interval needs lo <= hi", Describe(j));
+    if (lo > 0.0 || hi < 0.0) {
+      Fail(field,
+           "a rate interval must contain 0: a parameter whose rate stays in it leaves its range [min, max] in finite "
+           "time, so no schedule obeys it for all time (one that only increases has [0, hi])",
+           Describe(j));
+    }
     return RateBound::Interval(lo, hi);
   }
   if (!j.is_number()) {

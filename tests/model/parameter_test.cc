@@ -47,8 +47,8 @@ TEST(RateBoundTest, KindsAndVertices) {
   EXPECT_FALSE(interval.Contains(-1.5));
   EXPECT_EQ(interval.ToString(), "[-1, 3]");
 
-  // A constant rate lo == hi has a single vertex.
-  EXPECT_EQ(RateBound::Interval(2.0, 2.0).Vertices(), std::vector<double>{2.0});
+  // A one-sided rate (the parameter only increases) has 0 as a vertex.
+  EXPECT_EQ(RateBound::Interval(0.0, 2.0).Vertices(), (std::vector<double>{0.0, 2.0}));
 }
 
 TEST(RateBoundTest, NormalisesEqualSets) {
@@ -65,6 +65,12 @@ TEST(RateBoundTest, RejectsInvalidBounds) {
               HasSubstr("not finite (got inf)"));
   EXPECT_THAT(ErrorOf([] { RateBound::Interval(1.0, -1.0); }), HasSubstr("lo <= hi (got [1, -1])"));
   EXPECT_THAT(ErrorOf([] { RateBound::Interval(std::nan(""), 1.0); }), HasSubstr("(got NaN)"));
+  // An interval that excludes 0 (issue 24 item 9): a parameter whose rate
+  // stays in [1, 2] leaves any bounded range after (max - min) / 1 s, so no
+  // schedule obeys it; a constant nonzero rate neither.
+  EXPECT_THAT(ErrorOf([] { RateBound::Interval(1.0, 2.0); }), HasSubstr("must contain 0"));
+  EXPECT_THAT(ErrorOf([] { RateBound::Interval(-2.0, -0.5); }), HasSubstr("must contain 0"));
+  EXPECT_THAT(ErrorOf([] { RateBound::Interval(2.0, 2.0); }), HasSubstr("must contain 0"));
 }
 
 TEST(ParameterTest, DefaultsAndNormalisation) {

@@ -136,6 +136,8 @@ std::vector<MalformedCase> MalformedCases() {
        "-0.5"},
       {"rate interval lo > hi", Variant(s, R"("rate": 0.5)", R"("rate": [1, -1])"),
        "parameters[0].rate", "[1,-1]"},
+      {"rate interval excluding 0", Variant(s, R"("rate": 0.5)", R"("rate": [1, 2])"),
+       "parameters[0].rate", "[1,2]"},
       {"rate interval of one number", Variant(s, R"("rate": 0.5)", R"("rate": [1])"),
        "parameters[0].rate", "[1]"},
       {"rate interval NaN entry", Variant(s, R"("rate": 0.5)", R"("rate": [-1, "nan"])"),
