@@ -122,7 +122,12 @@ FalsifyReport Falsify(const MatrixFunction& A, const ScheduleSpace& space, const
     kept.push_back(here);
   }
 
-  for (int K = 1; K <= options.max_waypoints; ++K) {
+  // Every coordinate frozen (rate 0): each admissible schedule is constant,
+  // so one waypoint is the whole search (the frozen growth, max Re lambda).
+  bool all_frozen = true;
+  for (std::size_t j = 0; j < space.dims(); ++j) all_frozen = all_frozen && space.Frozen(j);
+  const int max_waypoints = all_frozen ? 1 : options.max_waypoints;
+  for (int K = 1; K <= max_waypoints; ++K) {
     const ScheduleParametrisation param(space, K, time_scale);
     const auto objective = growth_objective(param, K > 1);
     std::vector<Eigen::VectorXd> starts;
@@ -162,7 +167,7 @@ FalsifyReport Falsify(const MatrixFunction& A, const ScheduleSpace& space, const
       for (double& tau : dwells) tau = std::max(tau * factor, 1e-3 * time_scale);
       starts.push_back(param.Encode(seed.waypoints, dwells));
     }
-    if (K == options.max_waypoints && extremes.size() > 2) {
+    if (K == max_waypoints && !all_frozen && extremes.size() > 2) {
       // Cycles through the extremes in order and in reverse (the
       // polytope's vertices, or the box's corners in Gray-code order),
       // with K = their number up to 8: discrete rotations, which is how the
@@ -224,31 +229,59 @@ FalsifyReport Falsify(const MatrixFunction& A, const ScheduleSpace& space, const
     const Eigen::Index n = A.rows();
     report.horizon = options.horizon > 0.0 ? options.horizon : 10.0 * (candidate.period > 0.0 ? candidate.period : time_scale);
     report.trajectory = candidate.Corners(report.horizon);
-    Eigen::VectorXd x0 = Eigen::VectorXd::Ones(n);
+    // The dominant Floquet mode z0 = v (v the monodromy's top eigenvector),
+    // simulated as its real and imaginary parts: |z(kT)| = |lambda|^k |z0|
+    // exactly, so the simulated growth is the mode's, with neither the
+    // transient of a generic start nor the beat of a real start in a complex
+    // mode (which over a short horizon can show growth when the mode
+    // decays, issue 24 item 9).
+    Eigen::VectorXcd z0 = Eigen::VectorXcd::Ones(n);
     if (confirmed->ok) {
       Eigen::EigenSolver<Eigen::MatrixXd> eig(confirmed->monodromy);
       Eigen::Index top = 0;
       eig.eigenvalues().cwiseAbs().maxCoeff(&top);
-      const Eigen::VectorXcd v = eig.eigenvectors().col(top);
-      x0 = v.real().norm() > 1e-8 ? Eigen::VectorXd(v.real()) : Eigen::VectorXd(v.imag());
+      z0 = eig.eigenvectors().col(top);
     }
-    x0.normalize();
+    z0.normalize();
+    // Integrated as w = exp(-gamma t) z, w' = (A - gamma I) w with gamma the
+    // Floquet growth: |w| stays near 1, so CVODE's absolute tolerance never
+    // dominates a state that has decayed (or grown) by e^40 over the horizon.
+    const double gamma = std::isfinite(report.growth_rate) ? report.growth_rate : 0.0;
+    Eigen::VectorXd x0(2 * n);
+    x0 << z0.real(), z0.imag();
     const std::vector<PeriodicSchedule::Segment> pieces = candidate.SegmentsUntil(report.horizon);
     std::vector<double> times{0.0};
     for (const PeriodicSchedule::Segment& s : pieces) times.push_back(s.start + s.duration);
     OdeSystem system;
-    system.size = static_cast<std::size_t>(n);
+    system.size = static_cast<std::size_t>(2 * n);
     std::size_t current = 0;
     system.begin_interval = [&](std::size_t k) { current = k; };
     system.rhs = [&](double t, const double* x, double* xdot) {
-      Eigen::Map<Eigen::VectorXd>(xdot, n) = A.Evaluate(SegmentPoint(pieces[current], t)) * Eigen::Map<const Eigen::VectorXd>(x, n);
+      Eigen::MatrixXd a = A.Evaluate(SegmentPoint(pieces[current], t));
+      a.diagonal().array() -= gamma;
+      Eigen::Map<const Eigen::MatrixXd> xs(x, n, 2);
+      Eigen::Map<Eigen::MatrixXd>(xdot, n, 2).noalias() = a * xs;
     };
     system.jacobian = [&](double t, const double*, double* jac) {
-      Eigen::Map<Eigen::MatrixXd>(jac, n, n) = A.Evaluate(SegmentPoint(pieces[current], t));
+      Eigen::Map<Eigen::MatrixXd> j(jac, 2 * n, 2 * n);
+      j.setZero();
+      Eigen::MatrixXd a = A.Evaluate(SegmentPoint(pieces[current], t));
+      a.diagonal().array() -= gamma;
+      j.topLeftCorner(n, n) = a;
+      j.bottomRightCorner(n, n) = a;
     };
     const OdeResult sim = SolveOde(system, x0, times, options.cvode);
-    report.states = sim.Table(times);
-    // Over whole periods (|x| oscillates within one when multipliers are complex).
+    // [t, |x|, x...] of the real part (a real solution of x' = A x).
+    const Eigen::MatrixXd both = sim.Table(times);
+    report.states.resize(both.rows(), n + 2);
+    for (Eigen::Index k = 0; k < both.rows(); ++k) {
+      const double scale = std::exp(gamma * both(k, 0));
+      report.states(k, 0) = both(k, 0);
+      report.states.row(k).tail(n) = scale * both.row(k).segment(2, n);
+      report.states(k, 1) = report.states.row(k).tail(n).norm();
+    }
+    // Over whole periods (|Re z| oscillates within one; |z| need not be
+    // monotone within one either).
     double t_end = times[sim.states.size() - 1];
     std::size_t k_end = sim.states.size() - 1;
     if (candidate.period > 0.0) {
@@ -258,7 +291,7 @@ FalsifyReport Falsify(const MatrixFunction& A, const ScheduleSpace& space, const
       }
       t_end = times[k_end];
     }
-    report.simulated_growth_rate = t_end > 0.0 ? std::log(sim.states[k_end].norm()) / t_end : 0.0;
+    report.simulated_growth_rate = t_end > 0.0 ? gamma + std::log(sim.states[k_end].norm()) / t_end : 0.0;
     // Floquet growth from a monodromy computed to rtol is only resolved to
     // about rtol / period: below that a "positive" growth is rounding.
     const double resolution = candidate.period > 0.0 ? 100.0 * options.cvode.rtol / candidate.period : 0.0;
@@ -308,6 +341,12 @@ FalsifyReport Falsify(const MatrixFunction& A, const ScheduleSpace& space, const
     << FormatNumber(report.schedule.period) << " s; " << report.evaluations << " evaluations from " << report.starts << " starts";
   if (!confirmed.ok) s << "; confirmation failed: " << confirmed.error;
   if (sim_status != IntegrationStatus::kSuccess) s << "; simulation failed: " << ToString(sim_status);
+  if (all_frozen) s << "; every coordinate frozen (rate 0), so every admissible schedule is constant";
+  if (confirmed.ok && sim_status == IntegrationStatus::kSuccess &&
+      (report.simulated_growth_rate > 0.0) != (report.growth_rate > 0.0) &&
+      std::abs(report.simulated_growth_rate - report.growth_rate) > 1e-6 * std::max(1.0, std::abs(report.growth_rate))) {
+    s << "; the simulated and Floquet growth differ in sign (integration error: tighten the CVODE tolerances)";
+  }
   report.summary = s.str();
   return report;
 }

@@ -39,7 +39,7 @@ struct FalsifyOptions {
   /// exceeds half of it are not considered. 0: no limit on the period, and
   /// a simulation of 10 periods.
   double horizon = 0.0;
-  int max_waypoints = 3;          ///< K = 1..max_waypoints, 1..8
+  int max_waypoints = 3;          ///< K = 1..max_waypoints, 1..8 (1 when every coordinate is frozen)
   int random_starts = 8;          ///< per K >= 2
   std::uint64_t seed = 1;
   int evaluations_per_start = 300;
@@ -63,7 +63,10 @@ struct FalsifyReport {
   bool found = false;
   double growth_rate = 0.0;            ///< Floquet growth rate by CVODE [1/s]
   double growth_rate_magnus = 0.0;     ///< the optimiser's (midpoint rule) value
-  double simulated_growth_rate = 0.0;  ///< ln(|x(t_end)| / |x(0)|) / t_end of the simulation
+  /// ln(|z(t_end)| / |z(0)|) / t_end of the simulation of the dominant
+  /// Floquet mode z (complex: its real and imaginary parts integrated, so no
+  /// transient and no beat), t_end the last whole period of the horizon.
+  double simulated_growth_rate = 0.0;
   PeriodicSchedule schedule;
   Eigen::VectorXcd multipliers;
   ScheduleSpace space;
@@ -71,7 +74,8 @@ struct FalsifyReport {
   /// [t, rho...] at every corner of the schedule over the horizon (linear
   /// between rows).
   Eigen::MatrixXd trajectory;
-  /// [t, |x|, x...] of the confirming simulation at the same times.
+  /// [t, |x|, x...] of the confirming simulation at the same times (x the
+  /// real part of the dominant mode, a real solution).
   Eigen::MatrixXd states;
   long evaluations = 0;                ///< growth-rate evaluations of the search
   int starts = 0;

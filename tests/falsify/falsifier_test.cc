@@ -144,6 +144,36 @@ TEST(FalsifierTest, FrozenInstabilityIsFoundWithItsAbscissa) {
   ExpectAdmissible(r);
 }
 
+// Issue 24 item 9: with every rate 0 the schedules are constant, so the
+// search is one waypoint and its growth the frozen abscissa, max Re lambda =
+// -4 here for every rho (A = [[-4, 40 + 10 rho], [-1, -4]]: lambda = -4 +-
+// i sqrt(40 + 10 rho)). The simulation agrees with it: it follows the
+// dominant complex mode (a real start in it beats by |Re v| / |Im v| ~ 6,
+// which over the default 10 short periods showed growth +7.9 next to
+// Floquet -4.4 on the repro missile), and it stays accurate however far the
+// state decays (e^-80 over a 20 s horizon, far below CVODE's atol).
+TEST(FalsifierTest, FrozenSchedulesAreConstantAndTheSimulationAgrees) {
+  const LpvProblem p = ParseProblem(R"({"format": "lpv-problem/1", "name": "beat",
+    "parameters": [{"name": "rho", "min": 0, "max": 1, "rate": 0}],
+    "A": {"affine": {"1": [[-4, 40], [-1, -4]], "rho": [[0, 10], [0, 0]]}}})", "beat");
+  for (double horizon : {0.0, 20.0}) {
+    FalsifyOptions o;
+    o.horizon = horizon;
+    const FalsifyReport r = FalsifyModel(p.model, o);
+    EXPECT_FALSE(r.found) << r.summary;
+    EXPECT_NEAR(r.growth_rate, -4.0, 1e-6) << r.summary;
+    // The CVODE monodromy (rtol 1e-10) and the simulation of the same
+    // equation to the same tolerance: 1e-6 relative is ample.
+    EXPECT_NEAR(r.simulated_growth_rate, r.growth_rate, 4e-6) << r.summary;
+    EXPECT_EQ(r.schedule.waypoints.size(), 1u) << r.summary;
+    EXPECT_NE(r.summary.find("every coordinate frozen"), std::string::npos) << r.summary;
+    EXPECT_EQ(r.summary.find("differ in sign"), std::string::npos) << r.summary;
+    if (horizon > 0.0) {
+      EXPECT_LT(r.states.bottomRows(1)(0, 1), 1e-30);
+    }
+  }
+}
+
 // Issue 24 item 8: a schedule that destabilises the loop at one rate bound is
 // admissible at every higher one. Seeded with it, the falsifier at a higher
 // rate finds a destabilising schedule whatever its own search does (here
