@@ -29,7 +29,8 @@
 // "l2" (with --l2: "gamma_lmi" (min gamma at the nodes), "gamma_design",
 // "dense_margin", "verdict" and "gamma" of the tabulated loop's L2
 // certification (gamma null when not certified), "guarantee"), "solves",
-// "summary". Exit status 0 whatever the verdict; 2 for bad usage or input.
+// "warnings" (strings, also on stderr: with --l2, a control input not
+// penalised by Du), "summary". Exit status 0 whatever the verdict; 2 for bad usage or input.
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -114,6 +115,7 @@ int RunSynthesize(const Args& args) {
                     "not implemented with --l2 (the package holds a stability certificate; certify the gain with lpv gain)");
   }
   const SynthesisReport r = SynthesizeModel(problem.model, *solver, options);
+  for (const std::string& w : r.warnings) std::cerr << "lpv synthesize: warning: " << file << ": " << w << "\n";
   if (auto dir = parsed.Text("--evidence")) {
     // The tabulated loop's certificate, re-verifiable by `lpv verify DIR`
     // from the copied model and table alone.
@@ -183,6 +185,7 @@ int RunSynthesize(const Args& args) {
     }
     j["solves"] = r.solves;
     j["summary"] = r.summary;
+    j["warnings"] = r.warnings;
     j["file"] = file;
     std::cout << j.dump() << "\n";
     return 0;

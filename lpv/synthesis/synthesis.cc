@@ -21,6 +21,13 @@ namespace lpv {
 
 namespace {
 
+// "0.5, 2" for a node.
+std::string NodeText(const Eigen::VectorXd& rho) {
+  std::string out;
+  for (Eigen::Index i = 0; i < rho.size(); ++i) out += (i > 0 ? ", " : "") + FormatNumber(rho(i));
+  return out;
+}
+
 constexpr const char* kSource = "synthesis";
 
 Eigen::MatrixXd Combine(const LyapunovBasis& basis, const std::vector<Eigen::MatrixXd>& coefficients,
@@ -401,6 +408,33 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
                                                               : std::string("none (") + report.l2.certified.summary + ")");
   }
   out << "; the tabulated loop as the runtime interpolates it: " << report.closed_loop.summary;
+  if (options.l2) {
+    // An unpenalised control direction (Du(rho) of column rank < m at a
+    // node; an absent Du is 0) makes the L2 problem a cheap-control one:
+    // its infimum is approached as ||K|| grows without bound, so the design
+    // is whatever the solver's stopping point gives (issue 24 item 9).
+    for (std::size_t k = 0; k < report.nodes.size(); ++k) {
+      const Eigen::MatrixXd du = channel->Du->Evaluate(report.nodes[k]);
+      const Eigen::MatrixXd c = channel->C->Evaluate(report.nodes[k]);
+      Eigen::Index rank = 0;
+      if (du.size() > 0) {
+        const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(du).singularValues();
+        const double scale = std::max({1.0, sv(0), c.size() > 0 ? c.norm() : 0.0});
+        for (Eigen::Index i = 0; i < sv.size(); ++i) rank += sv(i) > 1e-12 * scale ? 1 : 0;
+      }
+      if (rank < m) {
+        std::ostringstream w;
+        w << "the control input" << (m > 1 ? "s are" : " is") << " not penalised in z at rho = ["
+          << NodeText(report.nodes[k]) << "] (Du has rank " << rank << " < " << m
+          << " there; an absent Du is 0): min gamma is then approached as ||K|| grows without bound (largest ||K|| "
+          << FormatNumber(largest_gain) << " here, set by where the solver stopped); give Du, the control penalty "
+          << "in z = C x + D w + Du u, for a design that means something";
+        report.warnings.push_back(w.str());
+        break;
+      }
+    }
+  }
+  for (const std::string& w : report.warnings) out << "; WARNING: " << w;
   report.summary = out.str();
   return report;
 }

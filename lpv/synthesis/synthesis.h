@@ -153,6 +153,10 @@ struct SynthesisReport {
   L2SynthesisCheck l2;
   std::string solver;
   int solves = 0;
+  /// What makes the design questionable though it verifies: with l2, a
+  /// control direction not penalised in z at a node (Du of column rank
+  /// < m; the infimum gamma is approached as ||K|| grows). Also in summary.
+  std::vector<std::string> warnings;
   std::string summary;
 };
 

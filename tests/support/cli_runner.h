@@ -30,12 +30,19 @@ inline std::string ReadTextFile(const std::string& path) {
   return buffer.str();
 }
 
-/// A scratch path unique to this test process: TempDir()/lpv_<pid>_<name>.
+/// Writes `text` to `path` (replacing it); fails the test when it cannot.
+inline void WriteTextFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  ASSERT_TRUE(out.good()) << "cannot write " << path;
+}
+
 /// Path of a file under problems/ of the source tree.
 inline std::string ProblemPath(const std::string& name) {
   return std::string(LPV_SOURCE_DIR) + "/problems/" + name;
 }
 
+/// A scratch path unique to this test process: TempDir()/lpv_<pid>_<name>.
 inline std::string ScratchPath(const std::string& name) {
   return ::testing::TempDir() + "lpv_" + std::to_string(::getpid()) + "_" + name;
 }

@@ -245,6 +245,40 @@ TEST(SynthesisTest, CommandDesignsForTheL2Gain) {
   EXPECT_GT(j["l2"]["gamma"].get<double>(), j["l2"]["gamma_lmi"].get<double>());
   EXPECT_GT(j["l2"]["dense_margin"].get<double>(), 0.0);
   EXPECT_EQ(j["K"].size(), 3u);  // the file's grid
+  EXPECT_TRUE(j["warnings"].empty()) << j["warnings"];
+  // Issue 24 item 9: without Du the control is not penalised, the L2
+  // infimum is cheap control (||K|| grows without bound), and the command
+  // says so on stderr and in "warnings" rather than returning a large K
+  // silently (the repro missile gave ||K|| = 2602).
+  nlohmann::json cheap = nlohmann::json::parse(testing_support::ReadTextFile(model));
+  cheap.erase("Du");
+  cheap["C"] = {{1, 0}, {0, 0.3}};
+  cheap["outputs"] = {{{"name", "position"}}, {{"name", "scaled velocity"}}};
+  const std::string cheap_path = testing_support::ScratchPath("cheap_control.json");
+  testing_support::WriteTextFile(cheap_path, cheap.dump());
+  const auto c = testing_support::RunLpv("synthesize " + cheap_path + " --l2 --json");
+  ASSERT_EQ(c.status, 0) << c.err;
+  const nlohmann::json cj = nlohmann::json::parse(c.out);
+  ASSERT_EQ(cj["warnings"].size(), 1u) << c.out;
+  EXPECT_NE(cj["warnings"][0].get<std::string>().find("not penalised"), std::string::npos) << cj["warnings"];
+  EXPECT_NE(c.err.find("warning: " + cheap_path), std::string::npos) << c.err;
+  // A Du that penalises one input of two is flagged too; both, not.
+  nlohmann::json two = nlohmann::json::parse(testing_support::ReadTextFile(model));
+  two["Bu"] = {{0.5, 0}, {1, 1}};
+  two["inputs"] = {{{"name", "u1"}}, {{"name", "u2"}}};
+  two["Du"] = {{0, 0}, {0, 0}, {1, 0}};
+  testing_support::WriteTextFile(cheap_path, two.dump());
+  const auto half = testing_support::RunLpv("synthesize " + cheap_path + " --l2 --json");
+  ASSERT_EQ(half.status, 0) << half.err;
+  EXPECT_EQ(nlohmann::json::parse(half.out)["warnings"].size(), 1u) << half.out;
+  two["C"] = {{1, 0}, {0, 0.3}, {0, 0}, {0, 0}};
+  two["Du"] = {{0, 0}, {0, 0}, {1, 0}, {0, 1}};
+  two["outputs"] = {{{"name", "position"}}, {{"name", "scaled velocity"}}, {{"name", "u1"}}, {{"name", "u2"}}};
+  testing_support::WriteTextFile(cheap_path, two.dump());
+  const auto full = testing_support::RunLpv("synthesize " + cheap_path + " --l2 --json");
+  ASSERT_EQ(full.status, 0) << full.err;
+  EXPECT_TRUE(nlohmann::json::parse(full.out)["warnings"].empty()) << full.out;
+  std::remove(cheap_path.c_str());
   const auto no_channel = testing_support::RunLpv("synthesize " + testing_support::ProblemPath("gridded_pitch_axis.json") + " --l2");
   EXPECT_EQ(no_channel.status, 2);
   EXPECT_NE(no_channel.err.find("B and C"), std::string::npos) << no_channel.err;
