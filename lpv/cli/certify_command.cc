@@ -36,9 +36,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: lpv certify FILE [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] "
     "[--condition-bound K] [--solver ipopt|csdp] [--max-cells N] [--polya D] [--whole-set refinement|polya]\n"
-    "       [--rate-term auto|vertices|slack] [--max-scalars M] [--no-nested] "
-    "       [--table TABLE.json] "
-    "       [--evidence DIR] [--json]\n"
+    "       [--rate-term auto|vertices|slack] [--max-scalars M] [--no-nested] [--table TABLE.json] [--evidence DIR]\n"
+    "       [--quiet] [--json]\n"
     "       lpv certify lesson [--nodes 0,0.5,1 | --table T.json] [--rate 0.9] [--no-search] [same options]";
 
 }  // namespace
@@ -46,7 +45,9 @@ constexpr const char* kUsage =
 int RunCertify(const Args& args) {
   std::set<std::string> valued = CertifyValuedOptions();
   valued.insert({"--nodes", "--rate", "--table"});
-  const ParsedOptions parsed(args, {"--json", "--no-search", "--no-nested"}, valued, kUsage);
+  // --quiet: certify prints no progress; accepted, as every long-running
+  // command accepts it, so that scripts can pass it to all of them.
+  const ParsedOptions parsed(args, {"--json", "--no-search", "--no-nested", "--quiet"}, valued, kUsage);
   parsed.RequirePositional(1, "FILE");
   CheckOutputOptions(parsed, {}, {"--evidence"});
   if (parsed.positional()[0] == "lesson") return RunCertifyLesson(parsed, args);
@@ -71,14 +72,13 @@ int RunCertify(const Args& args) {
       throw UsageError{"--whole-set polya needs a polynomial A: a loop with a gain table (piecewise multilinear K) "
                        "is certified by the cell refinement"};
     }
-    table_bytes = ReadInputFile(*table_path, "gain table file");
-    const GainTable table = GainTable::FromJson(table_bytes, *table_path);
-    const MatrixFunctionPtr closed = ClosedLoopFunction(problem.model, table, path);
-    report = Certify(*closed, problem.model.parameters(), *solver, setup.options);
+    const TableLoop loop = LoadTableLoop(problem.model, path, *table_path);
+    table_bytes = loop.bytes;
+    report = Certify(*loop.closed, problem.model.parameters(), *solver, setup.options);
     const std::vector<std::string> names = problem.model.parameters().Names();
     const std::size_t d = problem.model.parameters().size();
     margins = AnalyseTableMargins(*MakeFunction(problem.model.a(), d), *MakeFunction(problem.model.bu(), d),
-                                  *GainFunction(table), report.axes, names, setup.options.frozen);
+                                  *loop.gain, report.axes, names, setup.options.frozen);
   } else {
     report = CertifyModel(problem.model, *solver, setup.options);
   }

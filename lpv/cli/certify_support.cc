@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <limits>
 
+#include "lpv/analysis/closed_loop.h"
 #include "lpv/core/error.h"
+#include "lpv/core/input_file.h"
 #include "lpv/lmi/csdp_solver.h"
 #include "lpv/lmi/ipopt_solver.h"
 
@@ -71,6 +73,15 @@ std::string CommandLine(const std::string& command, const Args& args) {
   std::string line = "lpv " + command;
   for (const std::string& a : args) line += " " + a;
   return line;
+}
+
+TableLoop LoadTableLoop(const LpvModel& model, const std::string& model_path, const std::string& table_path) {
+  TableLoop loop;
+  loop.bytes = ReadInputFile(table_path, "gain table file");
+  loop.table = std::make_shared<const GainTable>(GainTable::FromJson(loop.bytes, table_path));
+  loop.closed = ClosedLoopFunction(model, *loop.table, model_path);
+  loop.gain = GainFunction(*loop.table);
+  return loop;
 }
 
 std::unique_ptr<LmiSolver> MakeNamedSolver(const std::string& name) {

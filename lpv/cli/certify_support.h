@@ -1,6 +1,6 @@
-// What `lpv certify`, `lpv search` and `lpv certify lesson` share: the
-// certification options on the command line, the solver by name, and the
-// report for people.
+// What `lpv certify`, `lpv search`, `lpv gain` and `lpv certify lesson`
+// share: the certification options on the command line, the solver by name,
+// the closed loop of --table, and the report for people.
 #ifndef LPV_CLI_CERTIFY_SUPPORT_H_
 #define LPV_CLI_CERTIFY_SUPPORT_H_
 
@@ -11,9 +11,12 @@
 #include <string>
 
 #include "lpv/analysis/certify.h"
+#include "lpv/analysis/matrix_function.h"
 #include "lpv/analysis/table_certification.h"
 #include "lpv/cli/option_parser.h"
 #include "lpv/lmi/lmi_solver.h"
+#include "lpv/model/lpv_model.h"
+#include "lpv/schedule/gain_table.h"
 #include "lpv/synthesis/synthesis.h"
 
 namespace lpv::cli {
@@ -38,6 +41,19 @@ std::string CommandLine(const std::string& command, const Args& args);
 
 /// "ipopt" or "csdp" (UsageError otherwise).
 std::unique_ptr<LmiSolver> MakeNamedSolver(const std::string& name);
+
+/// The closed loop of `--table TABLE.json` with a problem file's plant, as
+/// `lpv certify`, `lpv search` and `lpv gain` take it.
+struct TableLoop {
+  std::string bytes;                     ///< the table file as read
+  std::shared_ptr<const GainTable> table;
+  MatrixFunctionPtr closed;              ///< A - Bu K, K as the runtime interpolates it
+  MatrixFunctionPtr gain;                ///< K(rho)
+};
+/// Reads and checks the table against `model` (from `model_path`):
+/// InputError naming the file for an unreadable or mismatched table, a
+/// polytopic model, or a model without Bu.
+TableLoop LoadTableLoop(const LpvModel& model, const std::string& model_path, const std::string& table_path);
 
 /// `lpv certify lesson ...` (certify_lesson.cc), given the parsed options.
 int RunCertifyLesson(const ParsedOptions& parsed, const Args& args);

@@ -1,17 +1,21 @@
 // `lpv search FILE --over rate|rate:NAME|range:NAME|decay [--tol T]
 //  [--max-evaluations N] [--lyapunov ...] [--decay A] [--condition-bound K]
-//  [--solver ipopt|csdp] [--max-cells N] [--json]`: the largest value for
-// which `lpv certify` is feasible (lpv::SearchModel), as a bracket
-// [certified, not certified].
+//  [--solver ipopt|csdp] [--max-cells N] [--table TABLE.json] [--json]`: the
+// largest value for which `lpv certify` is feasible (lpv::SearchModel), as a
+// bracket [certified, not certified]; with --table, of the closed loop
+// A - Bu K with the table's K as the runtime interpolates it (lpv::Search),
+// as `lpv certify FILE --table` certifies it.
 //
 // --json prints "max" (the certified end, null when none), "bracket"
 // ([certified or null, not certified or null]), "evaluations", "over",
 // "lyapunov", "history" ([{value, verdict, margin, seconds}]), "summary",
-// and "certificate" (lpv::CertifyReportJson at the certified end).
+// "file", "table" (with --table) and "certificate" (lpv::CertifyReportJson at
+// the certified end).
 // Exit status 0 whatever the outcome; 2 for bad usage or input.
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "lpv/analysis/certify_json.h"
@@ -29,14 +33,14 @@ namespace {
 constexpr const char* kUsage =
     "usage: lpv search FILE --over rate|rate:NAME|range:NAME|decay [--tol T] [--quiet] "
     "[--max-evaluations N] [--no-warm-start] [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] [--condition-bound K] "
-    "[--solver ipopt|csdp] [--max-cells N] [--polya D] [--whole-set refinement|polya] [--json]";
+    "[--solver ipopt|csdp] [--max-cells N] [--polya D] [--whole-set refinement|polya] [--table TABLE.json] [--json]";
 
 }  // namespace
 
 int RunSearch(const Args& args) {
   std::set<std::string> valued = CertifyValuedOptions();
   valued.erase("--evidence");  // a search packages nothing: refused, not ignored
-  valued.insert({"--over", "--tol", "--max-evaluations"});
+  valued.insert({"--over", "--tol", "--max-evaluations", "--table"});
   const ParsedOptions parsed(args, {"--json", "--no-warm-start", "--quiet", "--no-nested"}, valued, kUsage);
   parsed.RequirePositional(1, "FILE");
   const std::optional<std::string> over = parsed.Text("--over");
@@ -54,7 +58,20 @@ int RunSearch(const Args& args) {
   }
   const LpvProblem problem = LoadProblemFile(parsed.positional()[0]);
   std::unique_ptr<LmiSolver> solver = MakeNamedSolver(setup.solver);
-  const SearchResult result = SearchModel(problem.model, *solver, target, options);
+  // With --table: the closed loop A - Bu K with the table's K as the runtime
+  // interpolates it, as `lpv certify --table` certifies it.
+  const std::optional<std::string> table_path = parsed.Text("--table");
+  SearchResult result;
+  if (table_path) {
+    if (setup.options.box_conditions == CertifyOptions::BoxConditions::kPolya) {
+      throw UsageError{"--whole-set polya needs a polynomial A: a loop with a gain table (piecewise multilinear K) "
+                       "is certified by the cell refinement"};
+    }
+    const TableLoop loop = LoadTableLoop(problem.model, parsed.positional()[0], *table_path);
+    result = Search(*loop.closed, problem.model.parameters(), *solver, target, options);
+  } else {
+    result = SearchModel(problem.model, *solver, target, options);
+  }
 
   if (parsed.Flag("--json")) {
     using Json = nlohmann::ordered_json;
@@ -75,6 +92,7 @@ int RunSearch(const Args& args) {
     j["history"] = history;
     j["summary"] = result.summary;
     j["file"] = parsed.positional()[0];
+    if (table_path) j["table"] = *table_path;
     j["certificate"] = CertifyReportJson(result.best, result.best.verdict == Verdict::kFeasible &&
                                                           target.kind == SearchTarget::Kind::kDecay
                                                       ? result.certified
@@ -82,7 +100,7 @@ int RunSearch(const Args& args) {
     std::cout << j.dump() << "\n";
     return 0;
   }
-  std::cout << "search '" << problem.model.name() << "' over " << target.ToString() << " ("
+  std::cout << "search '" << problem.model.name() << (table_path ? "' with table '" + *table_path : std::string()) << "' over " << target.ToString() << " ("
             << setup.options.lyapunov.ToString() << " P): " << result.summary << "\n";
   if (result.has_certified) {
     std::cout << "  largest certified: " << result.certified << "\n";

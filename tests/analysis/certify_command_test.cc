@@ -198,6 +198,12 @@ TEST(CertifyCommandTest, HumanReportNamesVerdictGuaranteeAndFrozenCheck) {
   EXPECT_NEAR(node["modes"][0]["natural_frequency"].get<double>(), std::sqrt(2.0), 1e-12);
   EXPECT_NEAR(node["modes"][0]["damping"].get<double>(), 0.25 / std::sqrt(2.0), 1e-12);
   EXPECT_NEAR(std::abs(node["modes"][0]["im"].get<double>()), std::sqrt(2.0 - 0.0625), 1e-12);
+  // --quiet is accepted as by the other long-running commands (certify has
+  // no progress to silence): the same report (up to the solve's seconds).
+  const CliResult quiet = RunLpv("certify " + ProblemPath("spring.json") + " --quiet");
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.out.substr(0, quiet.out.find("LMI:")), r.out.substr(0, r.out.find("LMI:")));
+  EXPECT_EQ(quiet.err, "");
 }
 
 TEST(CertifyCommandTest, BoxPolyaConditionsCertifyWithoutSamplingAndReverify) {

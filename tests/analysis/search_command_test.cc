@@ -62,6 +62,38 @@ TEST(SearchCommandTest, RateOfOneParameter) {
   EXPECT_EQ(j["over"], "rate:th3");
 }
 
+// Issue 24 item 9: --table searches the closed loop with the table's K, as
+// `lpv certify --table` certifies it: the bracket's ends are certified and
+// not certified by certify --table --decay (the second route), and the
+// answer is the closed loop's, not the plant's.
+TEST(SearchCommandTest, TableSearchesTheClosedLoopAsCertifyDoes) {
+  const std::string model = ProblemPath("gridded_pitch_axis.json"), table = ProblemPath("gridded_pitch_axis_table.json");
+  const CliResult r = RunLpv("search " + model + " --table " + table + " --over decay --tol 0.01 --quiet --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["bracket"][0].is_number() && j["bracket"][1].is_number()) << r.out;
+  EXPECT_EQ(j["table"], table);
+  auto verdict = [&](double decay) {
+    const CliResult c = RunLpv("certify " + model + " --table " + table + " --decay " + std::to_string(decay) + " --json");
+    EXPECT_EQ(c.status, 0) << c.err;
+    return nlohmann::json::parse(c.out)["verdict"].get<std::string>();
+  };
+  // std::to_string rounds to 6 decimals: step inside the bracket by 1e-5.
+  EXPECT_EQ(verdict(j["bracket"][0].get<double>() - 1e-5), "feasible");
+  EXPECT_NE(verdict(j["bracket"][1].get<double>() + 1e-5), "feasible");
+  const CliResult plant = RunLpv("search " + model + " --over decay --tol 0.01 --quiet --json");
+  ASSERT_EQ(plant.status, 0) << plant.err;
+  EXPECT_NE(nlohmann::json::parse(plant.out)["max"], j["max"]);
+  // A table that is not a gain table, a polytopic model, and the box Polya
+  // conditions (A - Bu K is not polynomial) are refused.
+  for (const std::string& bad : {"search " + model + " --table " + model + " --over decay",
+                                 "search " + ProblemPath("polytope_two_vertex.json") + " --table " + table + " --over decay",
+                                 "search " + model + " --table " + table + " --over decay --whole-set polya"}) {
+    const CliResult b = RunLpv(bad);
+    EXPECT_EQ(b.status, 2) << bad << "\n" << b.out << b.err;
+  }
+}
+
 TEST(SearchCommandTest, BadUsageExitsWithStatus2) {
   const std::string spring = ProblemPath("spring.json");
   for (const std::string& args : std::vector<std::string>{
