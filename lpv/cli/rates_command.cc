@@ -7,8 +7,11 @@
 // with --table the closed loop A - Bu K of the file's plant and the gain
 // table as the runtime interpolates it (as `lpv certify FILE --table`).
 //
-// --json prints "classes" [{"lyapunov", "certified" (null when none; "any"
-// for a constant P certified at every rate), "not_certified", "evaluations"}],
+// --json prints "classes" [{"lyapunov", "certified" (the largest certified
+// rate bound, a number, null when none), "rate_independent" (true when the
+// class's verdict does not depend on the rate, a constant P: then every rate
+// is certified, "certified" being the largest tried), "not_certified" (number
+// or null), "evaluations"}],
 // "falsified" (null when none found), "not_falsified", "growth_rate" (at the
 // falsified rate), "trajectory" (its schedule's corners), "consistent",
 // "falsify_history" [{"rate", "found", "growth_rate", "seconds"}],
@@ -122,7 +125,10 @@ int RunRates(const Args& args) {
     for (const SearchResult& s : r.certified) {
       Json c;
       c["lyapunov"] = s.best.lyapunov.ToString();
-      c["certified"] = !s.has_certified ? Json(nullptr) : s.rate_independent ? Json("any") : Json(s.certified);
+      // A number or null, always (issue 24 item 9): a constant P certified
+      // at every rate reports the largest rate tried and rate_independent.
+      c["certified"] = s.has_certified ? Json(s.certified) : Json(nullptr);
+      c["rate_independent"] = s.has_certified && s.rate_independent;
       c["not_certified"] = s.has_not_certified ? Json(s.not_certified) : Json(nullptr);
       c["evaluations"] = s.evaluations;
       classes.push_back(c);

@@ -137,7 +137,18 @@ TEST(RateBracketsTest, CommandReportsBothEndsAndTheHistory) {
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["classes"].size(), 2u);
-  EXPECT_EQ(j["classes"][0]["certified"], "any");
+  // "certified" is one JSON type, a number (or null when none; issue 24
+  // item 9): the constant class holds at every rate, said by
+  // rate_independent, with the largest rate tried as the number.
+  for (const auto& c : j["classes"]) {
+    EXPECT_TRUE(c["certified"].is_number() || c["certified"].is_null()) << c;
+    EXPECT_TRUE(c["not_certified"].is_number() || c["not_certified"].is_null()) << c;
+    EXPECT_TRUE(c["rate_independent"].is_boolean()) << c;
+  }
+  EXPECT_TRUE(j["classes"][0]["certified"].is_number());
+  EXPECT_TRUE(j["classes"][0]["rate_independent"].get<bool>());
+  EXPECT_TRUE(j["classes"][0]["not_certified"].is_null());
+  EXPECT_FALSE(j["classes"][1]["rate_independent"].get<bool>());
   EXPECT_TRUE(j["falsified"].is_null());
   EXPECT_TRUE(j["consistent"].get<bool>());
   const std::string text = testing_support::ReadTextFile(csv);
