@@ -8,6 +8,7 @@
 
 #include "lpv/core/error.h"
 #include "lpv/core/internal/file_format.h"
+#include "lpv/core/text_table.h"
 
 namespace lpv {
 
@@ -121,10 +122,8 @@ void PrintSummary(std::ostream& out, const std::string& campaign, const std::vec
   out << "campaign '" << campaign << "': " << results.size() << " runs, "
       << std::count_if(results.begin(), results.end(), [](const CampaignResult& r) { return r.passed; })
       << " passed\n";
-  out << std::left << std::setw(12) << "kind" << std::right << std::setw(6) << "runs" << std::setw(8) << "passed"
-      << std::setw(11) << "e_rms max" << std::setw(11) << "e_max max" << std::setw(11) << "u_max max" << std::setw(10)
-      << "sat [s]" << std::setw(12) << "recovery [s]" << std::setw(10) << "hold [s]" << std::setw(10) << "fallbacks"
-      << "\n";
+  TextTable table({"kind", "runs", "passed", "e_rms max", "e_max max", "u_max max", "sat [s]", "recovery [s]", "hold [s]",
+                   "fallbacks"});
   for (const char* kind : {"transition", "monte_carlo", "fault"}) {
     std::size_t n = 0, passed = 0;
     CampaignMetrics worst;
@@ -141,11 +140,12 @@ void PrintSummary(std::ostream& out, const std::string& campaign, const std::vec
       worst.fallback_activations = std::max(worst.fallback_activations, r.metrics.fallback_activations);
     }
     if (n == 0) continue;
-    out << std::left << std::setw(12) << kind << std::right << std::setw(6) << n << std::setw(8) << passed
-        << std::setprecision(4) << std::setw(11) << worst.rms_error << std::setw(11) << worst.peak_error << std::setw(11)
-        << worst.peak_control << std::setw(10) << worst.saturation_time << std::setw(12) << worst.recovery_time
-        << std::setw(10) << worst.holding_time << std::setw(10) << worst.fallback_activations << "\n";
+    table.AddRow({kind, std::to_string(n), std::to_string(passed), TextTable::Number(worst.rms_error, 4),
+                  TextTable::Number(worst.peak_error, 4), TextTable::Number(worst.peak_control, 4),
+                  TextTable::Number(worst.saturation_time, 4), TextTable::Number(worst.recovery_time, 4),
+                  TextTable::Number(worst.holding_time, 4), TextTable::Number(worst.fallback_activations, 4)});
   }
+  table.Print(out);
   for (const CampaignResult& r : results) {
     if (r.passed) continue;
     out << "  FAILED run " << r.index << " (" << r.name << "):";

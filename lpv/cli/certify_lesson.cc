@@ -8,7 +8,6 @@
 // certified rate of each class (lpv::Search, unless --no-search), the
 // frozen modes at the nodes and the loop-at-input margins.
 #include <cmath>
-#include <iomanip>
 #include <iostream>
 #include <optional>
 #include <limits>
@@ -21,6 +20,7 @@
 #include "lpv/analysis/certify_json.h"
 #include "lpv/analysis/closed_loop.h"
 #include "lpv/core/error.h"
+#include "lpv/core/text_table.h"
 #include "lpv/analysis/evidence.h"
 #include "lpv/analysis/search.h"
 #include "lpv/analysis/table_certification.h"
@@ -185,25 +185,28 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
     std::cout << "\n";
   }
   std::cout << "  " << TableMarginLine(margins) << "\n";
-  std::cout << "  Lyapunov class | at |rho'| <= " << rate << "        | guarantee                   | largest certified rate\n";
+  std::ostringstream at;
+  at << "at |rho'| <= " << rate;
+  TextTable by_class({"Lyapunov class", at.str(), "guarantee", "largest certified rate"},
+                  std::vector<TextTable::Align>(4, TextTable::Align::kLeft));
   for (const ClassResult& r : results) {
     std::ostringstream verdict;
     verdict << VerdictName(r.report.verdict);
     if (r.report.verdict == Verdict::kFeasible) verdict << ", margin " << Num(r.report.margin, 3);
-    std::cout << "  " << std::left << std::setw(14) << r.report.lyapunov.ToString() << " | " << std::setw(22)
-              << verdict.str() << " | " << std::setw(27) << CertificateGuaranteeName(r.report.guarantee) << " | ";
+    std::ostringstream largest;
     if (r.searched && r.search.rate_independent) {
-      std::cout << (r.search.has_certified ? "any rate (a constant P has no rate term)" : "none, at any rate");
+      largest << (r.search.has_certified ? "any rate (a constant P has no rate term)" : "none, at any rate");
     } else if (r.searched) {
-      std::cout << (r.search.has_certified ? Num(r.search.certified, 5) : std::string("none")) << " (bracket ["
-                << (r.search.has_certified ? Num(r.search.certified, 5) : std::string("none")) << ", "
-                << (r.search.has_not_certified ? Num(r.search.not_certified, 5) : std::string("not reached"))
-                << "], " << r.search.evaluations << " certifications, " << r.search.solves << " LMI solves)";
+      largest << (r.search.has_certified ? Num(r.search.certified, 5) : std::string("none")) << " (bracket ["
+              << (r.search.has_certified ? Num(r.search.certified, 5) : std::string("none")) << ", "
+              << (r.search.has_not_certified ? Num(r.search.not_certified, 5) : std::string("not reached"))
+              << "], " << r.search.evaluations << " certifications, " << r.search.solves << " LMI solves)";
     } else {
-      std::cout << "not searched";
+      largest << "not searched";
     }
-    std::cout << std::right << "\n";
+    by_class.AddRow({r.report.lyapunov.ToString(), verdict.str(), CertificateGuaranteeName(r.report.guarantee), largest.str()});
   }
+  by_class.Print(std::cout, "  ", " | ");
   return 0;
 }
 

@@ -44,6 +44,7 @@
 #include "lpv/cli/option_parser.h"
 #include "lpv/cli/output_path.h"
 #include "lpv/core/error.h"
+#include "lpv/core/text_table.h"
 #include "lpv/model/problem_file.h"
 #include "lpv/synthesis/synthesis.h"
 
@@ -76,6 +77,43 @@ nlohmann::ordered_json RegionJson(const RegionCheck& region) {
           {"node_largest_frequency", region.node_largest_frequency},
           {"table_worst_damping", region.table_worst_damping},
           {"table_largest_frequency", region.table_largest_frequency}};
+}
+
+// Every row of K at up to kShownNodes nodes, one line per node and input,
+// aligned: the node's coordinates (or vertex), the input, a column per state.
+void PrintGains(std::ostream& out, const SynthesisReport& r, const LpvModel& model, bool polytope) {
+  constexpr std::size_t kShownNodes = 12;
+  if (r.K.empty()) return;
+  std::vector<std::string> header;
+  if (polytope) {
+    header.push_back("vertex");
+  } else {
+    for (const std::string& name : model.parameters().Names()) header.push_back("at " + name);
+  }
+  header.push_back("input");
+  for (const Signal& x : model.states().signals()) header.push_back(x.name);
+  std::vector<TextTable::Align> align(header.size(), TextTable::Align::kRight);
+  align[header.size() - model.n_states() - 1] = TextTable::Align::kLeft;
+  TextTable table(header, align);
+  for (std::size_t k = 0; k < r.K.size() && k < kShownNodes; ++k) {
+    for (Eigen::Index i = 0; i < r.K[k].rows(); ++i) {
+      std::vector<std::string> row;
+      if (polytope) {
+        row.push_back(std::to_string(k + 1));
+      } else {
+        for (Eigen::Index j = 0; j < r.nodes[k].size(); ++j) row.push_back(TextTable::Number(r.nodes[k](j)));
+      }
+      row.push_back(model.inputs()[static_cast<std::size_t>(i)].name);
+      for (Eigen::Index j = 0; j < r.K[k].cols(); ++j) row.push_back(TextTable::Number(r.K[k](i, j)));
+      table.AddRow(row);
+    }
+  }
+  out << "  K (u = -K x) at the " << (polytope ? "vertices" : "nodes") << ":\n";
+  table.Print(out, "    ");
+  if (r.K.size() > kShownNodes) {
+    out << "  (" << r.K.size() - kShownNodes << " more " << (polytope ? "vertices" : "nodes")
+        << "; --json or --table-out for all)\n";
+  }
 }
 
 int RunSynthesize(const Args& args) {
@@ -191,10 +229,7 @@ int RunSynthesize(const Args& args) {
     return 0;
   }
   std::cout << "synthesize '" << problem.model.name() << "': " << r.summary << "\n";
-  for (std::size_t k = 0; k < r.K.size() && k < 12; ++k) {
-    std::cout << "  K at " << r.nodes[k].transpose() << ": " << r.K[k].row(0) << (r.K[k].rows() > 1 ? " ..." : "") << "\n";
-  }
-  if (r.K.size() > 12) std::cout << "  (" << r.K.size() - 12 << " more nodes; --json or --table-out for all)\n";
+  PrintGains(std::cout, r, problem.model, polytope);
   return 0;
 }
 

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "lpv/campaign/campaign.h"
 #include "lpv/campaign/campaign_result.h"
@@ -185,6 +187,50 @@ TEST(CampaignTest, CriteriaJudgeEveryMetric) {
   Judge({}, &r);
   EXPECT_FALSE(r.passed);
   EXPECT_THROW(r.metrics.Value("nope"), std::invalid_argument);
+}
+
+// Issue 24 item 9: the summary's header columns ran together ("sat
+// [s]recovery [s]"): every header is now two spaces or more from the next,
+// and each value ends where its header ends (right-aligned columns), with
+// widths that fit long values too.
+TEST(CampaignTest, SummaryColumnsAreSeparatedAndAligned) {
+  std::vector<CampaignResult> results(2);
+  results[0].kind = "monte_carlo";
+  results[0].metrics.recovery_time = 18.0;
+  results[0].metrics.saturation_time = 123456.789;
+  results[1].index = 1;
+  results[1].kind = "fault";
+  results[1].metrics.rms_error = 0.0835426;
+  results[1].metrics.fallback_activations = 3;
+  std::ostringstream out;
+  PrintSummary(out, "c", results);
+  std::istringstream in(out.str());
+  std::string title, header, first, second;
+  std::getline(in, title);
+  std::getline(in, header);
+  std::getline(in, first);
+  std::getline(in, second);
+  const std::vector<std::string> names = {"kind",      "runs",    "passed",       "e_rms max", "e_max max",
+                                          "u_max max", "sat [s]", "recovery [s]", "hold [s]",  "fallbacks"};
+  std::size_t from = 0;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    const std::size_t at = header.find(names[c], from);
+    ASSERT_NE(at, std::string::npos) << header;
+    if (c > 0) {
+      EXPECT_GE(at, from + 2) << names[c] << " touches its neighbour: " << header;
+    }
+    from = at + names[c].size();
+    if (c > 0) {
+      // Right-aligned: the character where the header ends closes a value
+      // on both rows (a digit), and the next one is a space or the end.
+      for (const std::string& row : {first, second}) {
+        ASSERT_GE(row.size(), from) << row;
+        EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(row[from - 1]))) << names[c] << ": " << row;
+        EXPECT_TRUE(row.size() == from || row[from] == ' ') << names[c] << ": " << row;
+      }
+    }
+  }
+  EXPECT_NE(second.find("0.08354"), std::string::npos) << second;  // 4 significant digits
 }
 
 TEST(CampaignTest, CommandRunsShardsAndMerges) {

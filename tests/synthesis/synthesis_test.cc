@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "lpv/core/error.h"
 #include "lpv/lmi/csdp_solver.h"
@@ -291,6 +292,53 @@ TEST(SynthesisTest, CommandDesignsForTheL2Gain) {
             2);
   EXPECT_EQ(testing_support::RunLpv("synthesize " + model + " --polya 1").status, 2);
   EXPECT_EQ(testing_support::RunLpv("synthesize lesson --polya 1").status, 2);
+}
+
+// Issue 24 item 9: the human report printed only K's first row at each
+// node. Now every row, one line per node and input, under a header naming
+// the node's coordinates, the input and the states, the columns aligned
+// (each value ends where its header ends) and the values --json's to the 6
+// significant digits printed.
+TEST(SynthesisTest, CommandPrintsEveryRowOfKAligned) {
+  const std::string model = testing_support::ProblemPath("interpolation/two_input_oscillator.json");
+  const auto human = testing_support::RunLpv("synthesize " + model);
+  ASSERT_EQ(human.status, 0) << human.err;
+  const auto js = testing_support::RunLpv("synthesize " + model + " --json");
+  ASSERT_EQ(js.status, 0) << js.err;
+  const nlohmann::json K = nlohmann::json::parse(js.out)["K"];
+  ASSERT_EQ(K.size(), 2u);
+  std::istringstream in(human.out.substr(human.out.find("K (u = -K x) at the nodes:\n") + 27));
+  std::string header;
+  std::getline(in, header);
+  const std::vector<std::string> names = {"at rho", "input", "x1", "x2"};
+  std::vector<std::size_t> ends;
+  for (const std::string& name : names) {
+    const std::size_t at = header.find(name, ends.empty() ? 0 : ends.back());
+    ASSERT_NE(at, std::string::npos) << header;
+    ends.push_back(at + name.size());
+  }
+  for (std::size_t node = 0; node < 2; ++node) {
+    for (std::size_t input = 0; input < 2; ++input) {
+      std::string line;
+      ASSERT_TRUE(static_cast<bool>(std::getline(in, line))) << human.out;
+      std::istringstream cells(line);
+      double rho = 0.0, k1 = 0.0, k2 = 0.0;
+      std::string name;
+      cells >> rho >> name >> k1 >> k2;
+      ASSERT_FALSE(cells.fail()) << line;
+      EXPECT_EQ(rho, K[node]["rho"][0].get<double>()) << line;
+      EXPECT_EQ(name, "u" + std::to_string(input + 1)) << line;
+      const double e1 = K[node]["K"][input][0].get<double>(), e2 = K[node]["K"][input][1].get<double>();
+      EXPECT_NEAR(k1, e1, 1e-5 * std::abs(e1)) << line;
+      EXPECT_NEAR(k2, e2, 1e-5 * std::abs(e2)) << line;
+      // Right-aligned numbers end under their headers' ends.
+      for (std::size_t c : {0u, 2u, 3u}) {
+        ASSERT_GE(line.size(), ends[c]) << line;
+        EXPECT_NE(line[ends[c] - 1], ' ') << names[c] << ": " << line;
+        EXPECT_TRUE(line.size() == ends[c] || line[ends[c]] == ' ') << names[c] << ": " << line;
+      }
+    }
+  }
 }
 
 TEST(SynthesisTest, PoleRegionHoldsAtTheNodesByEigenvalues) {
