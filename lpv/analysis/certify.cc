@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "lpv/analysis/frozen_mode_certificate.h"
 #include "lpv/analysis/box_polya.h"
 #include "lpv/analysis/certify_scaling.h"
 #include "lpv/analysis/lyapunov_equation.h"
@@ -91,13 +92,30 @@ RoundOutcome SolveRound(const MatrixFunction& A, const LyapunovBasis& basis,
     ++report->solves;
     report->solver_status = second.status;
     report->lmi_verdict = Verify(feasibility.problem, second, options.verdict);
+    std::vector<Eigen::MatrixXd> certificate = second.lmi_duals;
+    if (report->lmi_verdict.verdict == Verdict::kUnknown) {
+      // A frozen mode at a sample with Re(lambda) + alpha >= 0 gives an exact
+      // certificate (frozen_mode_certificate.h) where the solver's duals
+      // fall short of the resolution; it is checked like theirs.
+      if (auto z = FrozenModeCertificate(A, basis, samples, report->rate_vertices, options.decay_rate)) {
+        LmiSolution dual;
+        dual.solver = second.solver + " + frozen-mode certificate";
+        dual.status = second.status;
+        dual.lmi_duals = *z;
+        const VerdictReport exact = Verify(feasibility.problem, dual, options.verdict);
+        if (exact.verdict == Verdict::kInfeasible) {
+          report->lmi_verdict = exact;
+          certificate = *z;
+        }
+      }
+    }
     if (report->lmi_verdict.verdict == Verdict::kFeasible) {
       outcome.have_candidate = true;
       outcome.P = feasibility.Matrices(second.x);
     } else if (report->lmi_verdict.verdict == Verdict::kInfeasible) {
       report->verdict = Verdict::kInfeasible;
       report->guarantee = CertificateGuarantee::kNone;
-      report->infeasibility_certificate = second.lmi_duals;
+      report->infeasibility_certificate = certificate;
       report->note = "no Lyapunov function of the class with a condition ratio below " +
                      FormatNumber(report->lmi_verdict.certificate.certified_radius) + " exists at the " +
                      std::to_string(samples.size()) + " sample point" + (samples.size() == 1 ? "" : "s");
@@ -281,7 +299,6 @@ CertifyReport CertifyScaled(const MatrixFunction& A, const ParameterSet& paramet
   report.method = options.lyapunov.ToString() + " P";
   report.parameter_names = parameters.Names();
   report.axes = axes;
-  report.frozen = AnalyseFrozen(A, axes, report.parameter_names, options.frozen);
   report.basis = MakeLyapunovBasis(options.lyapunov, parameters);
   report.rate_vertices = RateVertices(report.basis, parameters);
   Eigen::VectorXd lo(static_cast<Eigen::Index>(d)), hi(static_cast<Eigen::Index>(d));
@@ -300,6 +317,17 @@ CertifyReport CertifyScaled(const MatrixFunction& A, const ParameterSet& paramet
                         " rate vertices; limit " + FormatNumber(kMaxLmiBlocks) +
                         "): give coarser grids, fewer parameters with bounded rates, or the constant class "
                         "(one rate vertex)");
+  }
+  // After the size check: the frozen analysis visits every node (a 10^6-point
+  // grid takes ~40 s), which a refused problem should not wait for.
+  report.frozen = AnalyseFrozen(A, axes, report.parameter_names, options.frozen);
+  // A frozen point at which A + alpha I is not Hurwitz is a sample too: no
+  // P of any class exists there, and a frozen mode proves it exactly
+  // (frozen_mode_certificate.h) when the point is one of the LMI's.
+  const FrozenPointReport& worst = report.frozen.worst_abscissa;
+  if (worst.spectral_abscissa + options.decay_rate >= 0.0 && static_cast<std::size_t>(worst.rho.size()) == d &&
+      !NearPoint(report.samples, worst.rho)) {
+    report.samples.push_back(worst.rho);
   }
   const bool constant = IsConstantOver(A, report.samples, parameters);
   if (constant) {

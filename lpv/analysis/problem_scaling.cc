@@ -26,6 +26,10 @@ constexpr double kImprovement = 0.95;
 // whether a solver can find P at all.
 constexpr double kMinBalanceGain = 256.0;
 
+// Floor of the cost of BalanceExponents, relative to the largest B_ii (or
+// B_ij when the diagonal is zero).
+constexpr double kCouplingFloor = 1e-6;
+
 // Power of two nearest to a positive finite value (in the log sense).
 double NearestPowerOfTwo(double value) {
   int exponent = 0;
@@ -55,6 +59,8 @@ std::vector<int> BalanceExponents(const Eigen::MatrixXd& B) {
     // (D^{-1} A D)_ij = a_ij 2^(e_j - e_i); squared: 4^(e_j - e_i).
     return std::ldexp(1.0, 2 * (e[static_cast<std::size_t>(j)] - e[static_cast<std::size_t>(i)]));
   };
+  const double largest_diagonal = B.diagonal().maxCoeff();
+  const double floor = kCouplingFloor * (largest_diagonal > 0.0 ? largest_diagonal : B.maxCoeff());
   for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
     bool changed = false;
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -65,7 +71,16 @@ std::vector<int> BalanceExponents(const Eigen::MatrixXd& B) {
         col += B(j, i) * factor(j, i);
       }
       if (row + col == 0.0) continue;
-      const double diagonal = 2.0 * B(i, i);
+      // The diagonal, and a floor (1e-6 of the largest squared diagonal
+      // entry, or of the largest entry when A has no diagonal): a
+      // state without a diagonal entry and with a one-way coupling (a
+      // nilpotent or reducible A, an integrator chain) would otherwise walk
+      // to the bound 2^32, shrinking the coupling and with it sigma by up to
+      // 2^-64 and multiplying the scaled rate bounds by 2^64 (issue 24 item
+      // 10: [[0, 1], [0, 0]] with an affine P had rate terms of 1e19 and
+      // rounding allowances of 1e7). Couplings stay above ~1e-4 of the
+      // largest diagonal entry.
+      const double diagonal = 2.0 * B(i, i) + floor;
       const int ei = e[static_cast<std::size_t>(i)];
       // Raising e_i by k scales row i by 2^-k and column i by 2^k:
       // cost(k) = row 4^-k + col 4^k, least at 4^k = sqrt(row / col).

@@ -206,7 +206,7 @@ SearchResult BracketSearch(const std::function<CertifyReport(double)>& certify, 
 namespace {
 
 // A constant P has no rate term: the one evaluation decides every rate.
-void MarkRateIndependent(double upper_limit, SearchResult* result) {
+void MarkRateIndependent(double upper_limit, const std::string& reason, SearchResult* result) {
   result->rate_independent = true;
   const std::string solves = " after 1 evaluation (" + std::to_string(result->solves) + " LMI solve" +
                              (result->solves == 1 ? ")" : "s)");
@@ -219,7 +219,7 @@ void MarkRateIndependent(double upper_limit, SearchResult* result) {
     result->not_certified = 0.0;
     result->summary = "not certified at any rate" + solves;
   }
-  result->summary += " (constant P: the verdict does not depend on the rate)";
+  result->summary += " (" + reason + ": the verdict does not depend on the rate)";
 }
 
 // Certification of A over a (rate- or range-changed) parameter set.
@@ -240,8 +240,9 @@ SearchResult SearchWith(const CertifyAt& certify_at, const MatrixFunction& A, co
         if (r.bounded() && r.upper() > 0.0) start = std::max(std::abs(r.lower()), std::abs(r.upper()));
       }
       start = std::min(start, options.upper_limit);
-      if (options.certify.lyapunov.kind == LyapunovClass::Kind::kConstant) {
-        // A constant P has no rate term: one solve decides every rate.
+      if (options.certify.lyapunov.kind == LyapunovClass::Kind::kConstant || parameters.size() == 0) {
+        // A constant P has no rate term, nor has any P of a model without
+        // parameters: one solve decides every rate.
         SearchOptions once = options;
         once.max_evaluations = 1;
         result = BracketSearch(
@@ -249,7 +250,7 @@ SearchResult SearchWith(const CertifyAt& certify_at, const MatrixFunction& A, co
               return certify_at(WithSymmetricRate(parameters, only, nu), options.certify);
             },
             start, 0.0, options.upper_limit, once);
-        MarkRateIndependent(options.upper_limit, &result);
+        MarkRateIndependent(options.upper_limit, parameters.size() == 0 ? "no parameters" : "constant P", &result);
         break;
       }
       result = BracketSearch(WarmStarted(
@@ -333,7 +334,7 @@ SearchResult SearchModel(const LpvModel& model, LmiSolver& solver, const SearchT
         SearchResult result = BracketSearch(
             [&](double nu) { return CertifyModel(WithSimplexRate(model, nu), solver, options.certify); },
             std::min(start, options.upper_limit), 0.0, options.upper_limit, once);
-        MarkRateIndependent(options.upper_limit, &result);
+        MarkRateIndependent(options.upper_limit, "constant P", &result);
         result.target = target;
         return result;
       }

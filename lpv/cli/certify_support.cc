@@ -185,8 +185,10 @@ void PrintCertifyReport(std::ostream& out, const std::string& name, const Certif
   }
   out << ", " << report.rounds << " round" << (report.rounds == 1 ? "" : "s") << ", "
       << report.solves << " solve" << (report.solves == 1 ? "" : "s") << " (" << report.solver
-      << ", " << Fixed(report.solve_seconds, 3) << " s), last margin t* " << Fixed(report.lmi_margin, 6)
-      << "\n";
+      << ", " << Fixed(report.solve_seconds, 3) << " s)";
+  // No margin when no LMI was solved (a constant A's Lyapunov equation).
+  if (std::isfinite(report.lmi_margin)) out << ", last margin t* " << Fixed(report.lmi_margin, 6);
+  out << "\n";
   out << "  LMI check: " << report.lmi_verdict.summary << "\n";
   if (report.whole_set.cells > 0) out << "  whole set: " << report.whole_set.summary << "\n";
   if (report.frozen.stable) {

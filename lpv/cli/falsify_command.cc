@@ -232,7 +232,7 @@ int RunFalsify(const Args& args) {
   }
   std::cout << "falsify '" << subject << "': " << r.summary << "\n";
   for (std::size_t k = 0; k < r.schedule.waypoints.size(); ++k) {
-    std::cout << "  waypoint " << k + 1 << ":";
+    std::cout << "  waypoint " << k + 1 << ":" << (r.schedule.waypoints[k].size() == 0 ? " (no parameters)" : "");
     for (Eigen::Index j = 0; j < r.schedule.waypoints[k].size(); ++j) {
       std::cout << " " << r.space.names[static_cast<std::size_t>(j)] << "=" << r.schedule.waypoints[k](j);
     }

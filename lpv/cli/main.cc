@@ -2,6 +2,7 @@
 // and maps exceptions to the exit statuses of FORMATS.md.
 #include <cstring>
 #include <exception>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -100,7 +101,15 @@ int main(int argc, char** argv) {
     std::cerr << "lpv " << command << ": " << e.message << "\n";
     return 2;
   } catch (const lpv::InputError& e) {
-    std::cerr << "lpv " << command << ": error: " << e.what() << "\n";
+    // An error found in the analysis (a size limit, a solver option) names
+    // its stage, not the file: the file given first is named too, so that a
+    // script running many files knows which one (issue 24 item 10).
+    std::string what = e.what();
+    if (!args.empty() && !args[0].empty() && args[0][0] != '-' && args[0] != "lesson" && args[0] != "merge" &&
+        what.find(args[0]) == std::string::npos && std::ifstream(args[0]).good()) {
+      what = args[0] + ": " + what;
+    }
+    std::cerr << "lpv " << command << ": error: " << what << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "lpv " << command << ": internal error: " << e.what() << "\n";

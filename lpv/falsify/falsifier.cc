@@ -62,7 +62,7 @@ void FalsifyOptions::Check() const {
 
 FalsifyReport Falsify(const MatrixFunction& A, const ScheduleSpace& space, const FalsifyOptions& options) {
   options.Check();
-  if (A.dims() != space.dims() || A.rows() != A.cols() || space.dims() == 0) {
+  if (A.dims() != space.dims() || A.rows() != A.cols()) {
     ThrowInputError("falsify", "A", "must be square over the schedule space's coordinates");
   }
   const auto start = std::chrono::steady_clock::now();
@@ -341,7 +341,11 @@ FalsifyReport Falsify(const MatrixFunction& A, const ScheduleSpace& space, const
     << FormatNumber(report.schedule.period) << " s; " << report.evaluations << " evaluations from " << report.starts << " starts";
   if (!confirmed.ok) s << "; confirmation failed: " << confirmed.error;
   if (sim_status != IntegrationStatus::kSuccess) s << "; simulation failed: " << ToString(sim_status);
-  if (all_frozen) s << "; every coordinate frozen (rate 0), so every admissible schedule is constant";
+  if (space.dims() == 0) {
+    s << "; the model has no parameters (A is constant), so every schedule is constant";
+  } else if (all_frozen) {
+    s << "; every coordinate frozen (rate 0), so every admissible schedule is constant";
+  }
   if (confirmed.ok && sim_status == IntegrationStatus::kSuccess &&
       (report.simulated_growth_rate > 0.0) != (report.growth_rate > 0.0) &&
       std::abs(report.simulated_growth_rate - report.growth_rate) > 1e-6 * std::max(1.0, std::abs(report.growth_rate))) {

@@ -125,7 +125,9 @@ RateBracketReport Run(const std::function<SearchResult(const SearchOptions&)>& c
     s << "falsification skipped (certified at every rate)";
   } else if (report.has_falsified) {
     s << "falsified at " << FormatNumber(report.falsified) << " (growth " << FormatNumber(report.falsified_report.growth_rate)
-      << " 1/s), none found at " << (report.has_not_falsified ? FormatNumber(report.not_falsified) : std::string("-"));
+      << " 1/s)";
+    // Falsified at the lowest rate tried: no rate below it was tried.
+    if (report.has_not_falsified) s << ", none found at " << FormatNumber(report.not_falsified);
   } else {
     s << "no destabilising schedule found up to " << FormatNumber(report.has_not_falsified ? report.not_falsified : 0.0);
   }

@@ -151,6 +151,14 @@ LpvModel::LpvModel(LpvModelData data, const std::string& source) : data_(std::mo
                       "a polytopic model has no parameters (it is scheduled by simplex weights)",
                       std::to_string(data_.parameters.size()) + " parameters");
     }
+    if (first_polytope->matrix->n_vertices() < 2) {
+      // One vertex: the weight is 1 for ever, a constant model; every
+      // simplex analysis (rate vertices, Polya) is of N >= 2 weights.
+      ThrowInputError(source, std::string(first_polytope->field) + ".vertices",
+                      "a polytope needs at least 2 vertices (one vertex is a constant matrix: give it as a plain "
+                      "matrix with \"parameters\": [])",
+                      "1 vertex");
+    }
     scheduling_ = Scheduling::kSimplex;
     n_vertices_ = first_polytope->matrix->n_vertices();
   } else if (data_.simplex_rate.has_value()) {

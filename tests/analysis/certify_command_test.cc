@@ -167,7 +167,30 @@ TEST(CertifyCommandTest, SizesStayBoundedAndLargeProblemsAreRefused) {
   const CliResult refused = RunLpv("certify " + wide);
   EXPECT_EQ(refused.status, 2);
   EXPECT_NE(refused.err.find("1831 decision scalars"), std::string::npos) << refused.err;
+  // The refusal names the file (issue 24 item 10: "certify: size: ..."
+  // named only the stage).
+  EXPECT_NE(refused.err.find(wide + ": "), std::string::npos) << refused.err;
   std::remove(wide.c_str());
+
+  // A 10^6-node grid with an affine P is refused for its block count before
+  // the frozen analysis visits its nodes (which took ~40 s first): the
+  // refusal names the file; timed by the test's own limit, not asserted.
+  const std::string grid = testing_support::ScratchPath("grid_3x100.json");
+  {
+    std::ofstream out(grid);
+    std::string axis;
+    for (int i = 0; i < 100; ++i) axis += (i ? ", " : "") + std::to_string(i / 99.0);
+    out << R"({"format": "lpv-problem/1", "name": "huge grid", "parameters": [)";
+    for (const char* name : {"a", "b", "c"}) {
+      out << (name[0] == 'a' ? "" : ", ") << R"({"name": ")" << name << R"(", "min": 0, "max": 1, "rate": 0.5, "grid": [)"
+          << axis << "]}";
+    }
+    out << R"(], "A": {"affine": {"1": [[-1, 0], [0, -1]], "a": [[0, 0.1], [0, 0]]}}})";
+  }
+  const CliResult huge = RunLpv("certify " + grid + " --lyapunov affine");
+  EXPECT_EQ(huge.status, 2);
+  EXPECT_NE(huge.err.find(grid + ": certify: size: the LMI would have 8000000 blocks"), std::string::npos) << huge.err;
+  std::remove(grid.c_str());
 
   const std::string dir = testing_support::ScratchPath("slack_evidence");
   std::filesystem::remove_all(dir);

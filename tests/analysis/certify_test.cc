@@ -90,9 +90,10 @@ TEST(CertifyTest, FastVariationDefeatsAnAffineP) {
 
 TEST(CertifyTest, FrozenInstabilityBetweenSamplesIsFoundAndProven) {
   // a22(rho) = -1 + 8 rho (1 - rho): stable at the grid points 0 and 1,
-  // unstable in between. The first LMI (samples 0, 1) is feasible; the
-  // whole-set check finds the violation, the added samples make the LMI
-  // infeasible.
+  // unstable in between. The frozen check's worst point (rho = 1/2, a22 =
+  // +1) joins the samples before the first solve (issue 24 item 10), and the
+  // frozen mode there proves the LMI infeasible in one round; without it
+  // the whole-set check had to find the violation first.
   Eigen::MatrixXd c0 = -Eigen::MatrixXd::Identity(2, 2), c1 = Eigen::MatrixXd::Zero(2, 2), c2 = c1;
   c1(1, 1) = 8.0;
   c2(1, 1) = -8.0;
@@ -103,8 +104,10 @@ TEST(CertifyTest, FrozenInstabilityBetweenSamplesIsFoundAndProven) {
   const CertifyReport r = Certify(*A, set, *solver, Options("constant"));
   EXPECT_FALSE(r.frozen.stable);
   EXPECT_EQ(r.verdict, Verdict::kInfeasible) << r.summary;
-  EXPECT_GE(r.rounds, 2);
-  EXPECT_GT(r.samples.size(), 2u);
+  EXPECT_EQ(r.rounds, 1);
+  ASSERT_EQ(r.samples.size(), 3u);
+  EXPECT_NEAR(r.samples.back()(0), 0.5, 1e-12);
+  EXPECT_FALSE(r.infeasibility_certificate.empty());
 }
 
 TEST(CertifyTest, MultiAffineConstantPUsesVertexConvexity) {

@@ -38,6 +38,24 @@ TEST(ProblemScalingTest, JordanBlockIsBalancedExactly) {
   EXPECT_EQ(s.ToOriginalLyapunov(s.ToScaledLyapunov(P)), P);
 }
 
+// Issue 24 item 10: a nilpotent A (no diagonal, a one-way coupling) walked
+// the balancing to its bound 2^32 per state, making the coupling 2^-64 of
+// itself, sigma 2^-64 and the scaled rate bounds 2^64 times larger (an
+// affine P then had rounding allowances of 1e7 and no verdict). The floor
+// keeps the coupling within ~1e-4 of its size (the two states walk apart
+// until it nears the floor, 1e-6 in squares).
+TEST(ProblemScalingTest, NilpotentCouplingIsNotScaledAway) {
+  const ProblemScaling s = ComputeProblemScaling({M2(0.0, 1.0, 0.0, 0.0)});
+  EXPECT_GE(s.time_scale, 1.0 / 16384.0);  // measured 2^-12 (was 2^-64)
+  EXPECT_LE(s.time_scale, 1.0);
+  // An integrator chain with one damped state: the same.
+  Eigen::MatrixXd chain = Eigen::MatrixXd::Zero(3, 3);
+  chain(0, 1) = 1.0;
+  chain(1, 2) = 1.0;
+  chain(2, 2) = -1.0;
+  EXPECT_GE(ComputeProblemScaling({chain}).time_scale, 1.0 / 16384.0);
+}
+
 TEST(ProblemScalingTest, WellScaledDataKeepsItsStates) {
   // The missile's pitch axis: off-diagonals 1 and 10 (a factor 4.5 from
   // balancing, below 16): the states keep their units.

@@ -2,6 +2,7 @@
 // "bracket", "evaluations") agree with the history, and bad usage exits 2.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -51,6 +52,21 @@ TEST(SearchCommandTest, ConstantPRateSearchSaysEveryRateIsCertified) {
   EXPECT_EQ(j["summary"].get<std::string>().rfind("certified at every rate up to the search limit", 0), 0u)
       << j["summary"];
   EXPECT_EQ(j["max"], j["bracket"][0]);
+}
+
+// Issue 24 item 10: without parameters no class has a rate term, so one
+// evaluation decides every rate (it took 15 for an affine P).
+TEST(SearchCommandTest, NoParametersMeansRateIndependent) {
+  const std::string file = testing_support::ScratchPath("lti.json");
+  testing_support::WriteTextFile(file, R"({"format": "lpv-problem/1", "name": "lti", "parameters": [],
+    "A": [[-1, 0], [0, -2]]})");
+  const CliResult r = RunLpv("search " + file + " --over rate --lyapunov affine --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["rate_independent"].get<bool>()) << r.out;
+  EXPECT_EQ(j["evaluations"].get<int>(), 1);
+  EXPECT_NE(j["summary"].get<std::string>().find("no parameters"), std::string::npos) << j["summary"];
+  std::remove(file.c_str());
 }
 
 TEST(SearchCommandTest, RateOfOneParameter) {

@@ -174,6 +174,22 @@ TEST(FalsifierTest, FrozenSchedulesAreConstantAndTheSimulationAgrees) {
   }
 }
 
+// Issue 24 item 10: a model without parameters (A constant) was refused
+// with "A: must be square over the schedule space's coordinates" naming no
+// file; its only schedule is constant and its growth max Re(lambda).
+TEST(FalsifierTest, ModelsWithoutParametersHaveTheirFrozenGrowth) {
+  for (const auto& [a, growth] : {std::pair<std::string, double>{"[[0.5, 1], [0, -1]]", 0.5},
+                                  std::pair<std::string, double>{"[[-1, 0], [0, -2]]", -1.0}}) {
+    const LpvProblem p = ParseProblem(R"({"format": "lpv-problem/1", "name": "lti", "parameters": [], "A": )" + a + "}",
+                                      "lti");
+    const FalsifyReport r = FalsifyModel(p.model, {});
+    EXPECT_EQ(r.found, growth > 0.0) << r.summary;
+    EXPECT_NEAR(r.growth_rate, growth, 1e-8) << r.summary;
+    EXPECT_NEAR(r.simulated_growth_rate, growth, 1e-6) << r.summary;
+    EXPECT_NE(r.summary.find("no parameters"), std::string::npos) << r.summary;
+  }
+}
+
 // Issue 24 item 8: a schedule that destabilises the loop at one rate bound is
 // admissible at every higher one. Seeded with it, the falsifier at a higher
 // rate finds a destabilising schedule whatever its own search does (here

@@ -240,6 +240,14 @@ std::vector<MalformedCase> MalformedCases() {
       {"vertices empty",
        Variant(kPolytope, R"({"vertices": [[[1], [0]], [[0], [1]]]})", R"({"vertices": []})"),
        "B.vertices", "[]"},
+      // Issue 24 item 10: one vertex is a constant model, and the simplex
+      // analyses (rate vertices, Polya) need N >= 2 (rates crashed with an
+      // internal error).
+      {"one-vertex polytope",
+       Variant(Variant(kPolytope, R"({"vertices": [[[-1, 0], [0, -2]], [[-3, 1], [0, -1]]]})",
+                       R"({"vertices": [[[-1, 0], [0, -2]]]})"),
+               R"({"vertices": [[[1], [0]], [[0], [1]]]})", R"({"vertices": [[[1], [0]]]})"),
+       "A.vertices", "1 vertex"},
       {"vertices not a list",
        Variant(kPolytope, R"({"vertices": [[[1], [0]], [[0], [1]]]})", R"({"vertices": 2})"),
        "B.vertices", "2"},
