@@ -268,6 +268,41 @@ bool CertifyConstant(const Eigen::MatrixXd& a, std::size_t dims, const CertifyOp
   return true;
 }
 
+// A constant A + alpha I that is not Hurwitz: the frozen-mode certificate
+// of the feasibility form at the one sample, checked without a solve (so
+// also for an A too large for the solver: a 60-state A's decay-rate search
+// was refused by the size limit above its abscissa). False (report
+// untouched) when there is no such mode or the check fails.
+bool ProveConstantInfeasible(const MatrixFunction& A, const CertifyOptions& options, CertifyReport* report) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::optional<std::vector<Eigen::MatrixXd>> z =
+      FrozenModeCertificate(A, report->basis, report->samples, report->rate_vertices, options.decay_rate);
+  if (!z) return false;
+  LyapunovLmiOptions lmi_options;
+  lmi_options.form = LyapunovLmiOptions::Form::kFeasibility;
+  lmi_options.decay_rate = options.decay_rate;
+  lmi_options.condition_bound = options.condition_bound;
+  lmi_options.parameter_names = report->parameter_names;
+  const LyapunovLmi feasibility = BuildLyapunovLmi(A, report->basis, report->samples, report->rate_vertices, lmi_options);
+  LmiSolution dual;
+  dual.solver = "frozen-mode certificate";
+  dual.lmi_duals = *z;
+  const VerdictReport check = Verify(feasibility.problem, dual, options.verdict);
+  if (check.verdict != Verdict::kInfeasible) return false;
+  report->lmi_verdict = check;
+  report->verdict = Verdict::kInfeasible;
+  report->guarantee = CertificateGuarantee::kNone;
+  report->infeasibility_certificate = *z;
+  report->rounds = 1;
+  report->solver = dual.solver;
+  report->solver_status = SolverStatus::kNotSet;
+  report->lmi_margin = std::numeric_limits<double>::quiet_NaN();
+  report->note = "A is constant and A + alpha I has an eigenvalue with real part >= 0: no Lyapunov function with this "
+                 "decay rate exists (certificate W = Re(v v*) of that mode, checked; no solve)";
+  report->solve_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return true;
+}
+
 // True when A takes one value over the box: the same at every point given
 // and no slope over the whole box.
 bool IsConstantOver(const MatrixFunction& A, const std::vector<Eigen::VectorXd>& points, const ParameterSet& parameters) {
@@ -336,6 +371,7 @@ CertifyReport CertifyScaled(const MatrixFunction& A, const ParameterSet& paramet
     lti.rate_vertices = RateVertices(lti.basis, parameters);
     lti.samples = {report.samples.front()};
     if (CertifyConstant(A.Evaluate(report.samples.front()), d, options, &lti)) return lti;
+    if (ProveConstantInfeasible(A, options, &lti)) return lti;
   }
 
   for (report.rounds = 1; report.rounds <= options.max_rounds; ++report.rounds) {

@@ -10,12 +10,17 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
 #include "lpv/analysis/certify.h"
 #include "lpv/analysis/lyapunov_lmi.h"
 #include "lpv/lmi/csdp_solver.h"
 #include "lpv/lmi/ipopt_solver.h"
 #include "lpv/lmi/verdict.h"
 #include "lpv/model/problem_file.h"
+#include "tests/support/cli_runner.h"
 
 namespace lpv {
 namespace {
@@ -89,7 +94,10 @@ TEST(FrozenModeCertificateTest, RateTermsCancelForParameterDependentP) {
 // Certify itself: the repro's "unknown" on a constant unstable A, and the
 // marginal centre, are infeasible with a certificate on both backends.
 TEST(FrozenModeCertificateTest, CertifyProvesConstantUnstableAndMarginalLoopsInfeasible) {
-  for (const char* a : {"[[0.5, 1], [0, -1]]", "[[0, 1], [-1, 0]]", "[[0, 1], [0, 0]]"}) {
+  // The constant ones without a solve; the scheduled one (unstable at r = 1)
+  // through each backend's solve, then the frozen mode at the worst point.
+  for (const char* a : {"[[0.5, 1], [0, -1]]", "[[0, 1], [-1, 0]]", "[[0, 1], [0, 0]]",
+                        R"({"affine": {"1": [[-1, 1], [0, -1]], "r": [[2, 0], [0, 0]]}})"}) {
     for (const char* cls : {"constant", "affine"}) {
       const LpvProblem p = ParseProblem(std::string(R"({"format": "lpv-problem/1", "name": "m",
         "parameters": [{"name": "r", "min": 0, "max": 1, "rate": 0.5}], "A": )") + a + "}", "m");
@@ -104,6 +112,30 @@ TEST(FrozenModeCertificateTest, CertifyProvesConstantUnstableAndMarginalLoopsInf
       }
     }
   }
+}
+
+// A constant A + alpha I that is not Hurwitz is proven infeasible without a
+// solve, so a 60-state A = -I (above the solver's size limit) has the exact
+// decay-rate bracket [0.999, 1] (closed form: 1, excluded by the strict
+// LMI) where the search was refused; an evidence package of such a verdict
+// is re-checked by lpv verify (exit 0).
+TEST(FrozenModeCertificateTest, ConstantALargerThanTheSolverLimitIsDecidedAndVerifiable) {
+  const std::string big = std::string(LPV_SOURCE_DIR) + "/tests/data/minus_identity_60.json";
+  const auto s = testing_support::RunLpv("search " + big + " --over decay --quiet --json");
+  ASSERT_EQ(s.status, 0) << s.err;
+  const nlohmann::json j = nlohmann::json::parse(s.out);
+  EXPECT_GT(j["bracket"][0].get<double>(), 0.99);
+  EXPECT_LE(j["bracket"][0].get<double>(), 1.0);
+  EXPECT_EQ(j["bracket"][1].get<double>(), 1.0);
+  EXPECT_EQ(j["solves"].get<int>(), 0);
+  const std::string dir = testing_support::ScratchPath("frozen_mode_evidence");
+  std::filesystem::remove_all(dir);
+  const auto c = testing_support::RunLpv("certify " + big + " --decay 1.5 --evidence " + dir + " --json");
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(nlohmann::json::parse(c.out)["verdict"], "infeasible");
+  const auto v = testing_support::RunLpv("verify " + dir);
+  EXPECT_EQ(v.status, 0) << v.out << v.err;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
