@@ -18,6 +18,10 @@ namespace lpv {
 
 namespace {
 
+// Tightening steps of the slack bisection when the guarantee is the cell
+// refinement (each a whole-set check of up to max_cells cells).
+constexpr int kRefinementTightenSteps = 3;
+
 constexpr const char* kSource = "L2 gain";
 
 struct Plant {
@@ -283,9 +287,14 @@ L2GainReport Run(const Plant& plant, const ParameterSet* parameters, const std::
       // between the last one that failed (or kMinL2Slack) and this one, on
       // the same samples, until the two gammas differ by less than
       // options.gamma_tolerance (relative) or tighten_steps run out.
+      // With the cell refinement each step is a whole-set check that may
+      // need up to max_cells cells, and near the smallest slack that closes
+      // it needs ever more: at most kRefinementTightenSteps steps there (the
+      // ROLMIP mass-spring with an affine P took 13.7 min with 20, 30 s with
+      // 3); the vertex checks are cheap and go to gamma_tolerance.
+      const int steps = at_vertices ? options.tighten_steps : std::min(options.tighten_steps, kRefinementTightenSteps);
       double failed = failed_slack > 0.0 && failed_slack < slack ? failed_slack : kMinL2Slack, works = slack;
-      for (int step = 0; step < options.tighten_steps && (works - failed) / (1.0 + works) > options.gamma_tolerance;
-           ++step) {
+      for (int step = 0; step < steps && (works - failed) / (1.0 + works) > options.gamma_tolerance; ++step) {
         const double mid = std::sqrt(failed * works);
         const double gamma_m = std::max(0.0, report.gamma_lmi) * (1.0 + mid) + 1e-12;
         std::vector<Eigen::MatrixXd> tight_p;

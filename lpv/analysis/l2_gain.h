@@ -27,7 +27,9 @@
 //     smallest gamma the guarantee certifies, not the first slack that
 //     worked (the ROLMIP mass-spring: gamma_lmi 2.84294 was reported as
 //     2.8713, slack 1 %; now 2.842944). Each step costs a solve and a
-//     whole-set check.
+//     whole-set check; with the cell refinement, whose checks near the
+//     smallest closing slack need ever more cells, at most 3 steps (20
+//     steps took 13.7 min on the mass-spring with an affine P, 3 take 29 s).
 // The reported gamma is the last certified gamma_c: a verified upper bound
 // over the whole set.
 //

@@ -147,8 +147,8 @@ TEST(CatalogTest, LpvtoolsRateBoundedGainHoldsOverTheWholeLoopBySecondOrderBound
   auto solver = MakeIpoptSolver();
   L2GainOptions basis;
   basis.lyapunov = LyapunovClass::Parse("basis:p,p^2,1/p,sqrt(p)");
-  // 1 % in gamma: each bisection step costs a refinement of ~4000 cells
-  // here (16 s at the default 1e-6, 5 s at 1e-2).
+  // 1 % in gamma: each bisection step costs a refinement of ~4000-8000
+  // cells here.
   basis.gamma_tolerance = 1e-2;
   const L2GainReport r = L2GainModel(e.problem.model, *solver, basis);
   ASSERT_EQ(r.verdict, Verdict::kFeasible) << r.summary;
@@ -157,8 +157,16 @@ TEST(CatalogTest, LpvtoolsRateBoundedGainHoldsOverTheWholeLoopBySecondOrderBound
   EXPECT_GE(r.gamma_lmi, double(e.reference["published"]["gamma_rate_0_1_basis"]) * (1 - 3e-3));
   EXPECT_LT(r.whole_set.cells, 100000);
   // The slack grew tenfold per round to 1 (gamma_c = 2 gamma_lmi); the
-  // bisection after it finds a smaller certified gamma (measured 2.2508
-  // against 2.8814), and without it gamma_c is 2 gamma_lmi.
+  // bisection after it finds a smaller certified gamma (measured 1.5487
+  // against 2.8814), and without it gamma_c is 2 gamma_lmi. With the cell
+  // refinement it takes at most 3 steps whatever tighten_steps allows
+  // (issue 24 item 10: 20 steps of up to 200000 cells took 13.7 min on the
+  // ROLMIP mass-spring with an affine P): the same gamma as with 3.
+  L2GainOptions three = basis;
+  three.tighten_steps = 3;
+  const L2GainReport t = L2GainModel(e.problem.model, *solver, three);
+  ASSERT_EQ(t.verdict, Verdict::kFeasible) << t.summary;
+  EXPECT_EQ(t.gamma, r.gamma);
   L2GainOptions untightened = basis;
   untightened.tighten_steps = 0;
   const L2GainReport u = L2GainModel(e.problem.model, *solver, untightened);
