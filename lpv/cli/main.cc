@@ -116,8 +116,12 @@ int main(int argc, char** argv) {
     // its stage, not the file: the file given first is named too, so that a
     // script running many files knows which one (issue 24 item 10).
     std::string what = e.what();
-    if (!args.empty() && !args[0].empty() && args[0][0] != '-' && args[0] != "lesson" && args[0] != "merge" &&
-        what.find(args[0]) == std::string::npos && std::ifstream(args[0]).good()) {
+    bool names_an_argument = false;  // a file given anywhere (--table T.json) counts
+    for (const std::string& a : args) {
+      names_an_argument = names_an_argument || (a.size() >= 3 && a[0] != '-' && what.find(a) != std::string::npos);
+    }
+    if (!names_an_argument && !args.empty() && !args[0].empty() && args[0][0] != '-' && args[0] != "lesson" &&
+        args[0] != "merge" && std::ifstream(args[0]).good()) {
       what = args[0] + ": " + what;
     }
     std::cerr << "lpv " << command << ": error: " << what << "\n";

@@ -82,6 +82,11 @@ TEST(GainCommandTest, TableBoundsTheClosedLoopsGain) {
     const CliResult b = RunLpv(bad);
     EXPECT_EQ(b.status, 2) << bad << "\n" << b.out << b.err;
   }
+  // A missing table is named first, not the model (the analysis-error
+  // prefix applies only when no argument is named).
+  const CliResult missing = RunLpv("gain " + model + " --table " + table + ".missing");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(missing.err.rfind("lpv gain: error: " + table + ".missing: ", 0), 0u) << missing.err;
   std::remove(table.c_str());
 }
 
