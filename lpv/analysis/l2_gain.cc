@@ -18,10 +18,6 @@ namespace lpv {
 
 namespace {
 
-// Tightening steps of the slack bisection when the guarantee is the cell
-// refinement (each a whole-set check of up to max_cells cells).
-constexpr int kRefinementTightenSteps = 3;
-
 constexpr const char* kSource = "L2 gain";
 
 struct Plant {
@@ -289,10 +285,10 @@ L2GainReport Run(const Plant& plant, const ParameterSet* parameters, const std::
       // options.gamma_tolerance (relative) or tighten_steps run out.
       // With the cell refinement each step is a whole-set check that may
       // need up to max_cells cells, and near the smallest slack that closes
-      // it needs ever more: at most kRefinementTightenSteps steps there (the
+      // it needs ever more: at most refinement_tighten_steps there (the
       // ROLMIP mass-spring with an affine P took 13.7 min with 20, 30 s with
       // 3); the vertex checks are cheap and go to gamma_tolerance.
-      const int steps = at_vertices ? options.tighten_steps : std::min(options.tighten_steps, kRefinementTightenSteps);
+      const int steps = at_vertices ? options.tighten_steps : options.refinement_tighten_steps;
       double failed = failed_slack > 0.0 && failed_slack < slack ? failed_slack : kMinL2Slack, works = slack;
       for (int step = 0; step < steps && (works - failed) / (1.0 + works) > options.gamma_tolerance; ++step) {
         const double mid = std::sqrt(failed * works);
@@ -568,6 +564,9 @@ void L2GainOptions::Check() const {
   if (!(slack > 0.0) || !std::isfinite(slack)) ThrowInputError(source, "slack", "must be finite and > 0", FormatNumber(slack));
   if (min_axis_samples < 2) ThrowInputError(source, "min_axis_samples", "must be >= 2", std::to_string(min_axis_samples));
   if (max_rounds < 1) ThrowInputError(source, "max_rounds", "must be >= 1", std::to_string(max_rounds));
+  if (refinement_tighten_steps < 0 || refinement_tighten_steps > 40) {
+    ThrowInputError(source, "refinement_tighten_steps", "must be in 0..40", std::to_string(refinement_tighten_steps));
+  }
   if (tighten_steps < 0 || tighten_steps > 40) {
     ThrowInputError(source, "tighten_steps", "must be in 0..40", std::to_string(tighten_steps));
   }

@@ -28,8 +28,9 @@
 //     worked (the ROLMIP mass-spring: gamma_lmi 2.84294 was reported as
 //     2.8713, slack 1 %; now 2.842944). Each step costs a solve and a
 //     whole-set check; with the cell refinement, whose checks near the
-//     smallest closing slack need ever more cells, at most 3 steps (20
-//     steps took 13.7 min on the mass-spring with an affine P, 3 take 29 s).
+//     smallest closing slack need ever more cells, at most
+//     refinement_tighten_steps (default 3: 20 steps took 13.7 min on the
+//     mass-spring with an affine P, 3 take 29 s).
 // The reported gamma is the last certified gamma_c: a verified upper bound
 // over the whole set.
 //
@@ -66,6 +67,11 @@ struct L2GainOptions {
   /// certified one, same samples) look for a smaller certified gamma (>= 0;
   /// each costs a solve and a whole-set check).
   int tighten_steps = 20;
+  /// The same when the guarantee is the cell refinement, whose checks near
+  /// the smallest closing slack need ever more cells (0..40; 20 steps took
+  /// 13.7 min on the ROLMIP mass-spring with an affine P, 3 take 29 s):
+  /// raise it (lpv gain --refinement-steps N) to bisect to gamma_tolerance.
+  int refinement_tighten_steps = 3;
   /// The bisection stops once the certified gamma and the last failed one
   /// differ by at most this, relative to the certified gamma (> 0).
   double gamma_tolerance = 1e-6;

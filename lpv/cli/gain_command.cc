@@ -4,7 +4,9 @@
 // lpv-problem/1 file over its parameter set at its rate bounds
 // (lpv::L2GainModel, bounded real lemma); with --table, of the closed loop
 // u = -K(rho) x (A - Bu K, B, C - Du K, D; K as the runtime interpolates
-// the table).
+// the table). --refinement-steps N (0..40, default 3): slack-bisection
+// steps after a cell-refinement certificate (each a whole-set check; vertex
+// guarantees bisect to 1e-6 relative regardless).
 //
 // --json prints "verdict", "gamma" (null unless feasible), "gamma_lmi" (the
 // LMI optimum at the samples), "guarantee", "lyapunov", "frozen", "rounds",
@@ -31,13 +33,13 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: lpv gain FILE [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--polya D] [--solver ipopt|csdp] [--max-cells N] "
-    "[--table TABLE.json] [--quiet] [--json]";
+    "[--table TABLE.json] [--refinement-steps N] [--quiet] [--json]";
 
 }  // namespace
 
 int RunGain(const Args& args) {
   // --quiet: gain prints no progress; accepted as by every long-running command.
-  const ParsedOptions parsed(args, {"--json", "--quiet"}, {"--lyapunov", "--solver", "--max-cells", "--polya", "--table"},
+  const ParsedOptions parsed(args, {"--json", "--quiet"}, {"--lyapunov", "--solver", "--max-cells", "--polya", "--table", "--refinement-steps"},
                              kUsage);
   parsed.RequirePositional(1, "FILE");
   const CertifySetup setup = ParseCertifySetup(parsed);
@@ -45,6 +47,7 @@ int RunGain(const Args& args) {
   options.lyapunov = setup.options.lyapunov;
   options.whole_set = setup.options.whole_set;
   options.polya_order = setup.options.polya_order;
+  if (auto steps = parsed.Integer("--refinement-steps", 0, 40)) options.refinement_tighten_steps = static_cast<int>(*steps);
   const std::string& path = parsed.positional()[0];
   const LpvProblem problem = LoadProblemFile(path);
   std::unique_ptr<LmiSolver> solver = MakeNamedSolver(setup.solver);

@@ -36,7 +36,7 @@ void PrintUsage(std::ostream& out) {
          "      the largest rate bound, range scaling or decay rate that certify proves,\n"
          "      as a bracket [certified, not certified]\n"
          "  gain FILE [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--polya D] [--solver ipopt|csdp]\n"
-         "            [--max-cells N] [--table TABLE.json] [--quiet] [--json]\n"
+         "            [--max-cells N] [--table TABLE.json] [--refinement-steps N] [--quiet] [--json]\n"
          "      a certified upper bound on the induced L2 gain w -> z over the set; with\n"
          "      --table, of the closed loop (A - Bu K, B, C - Du K, D)\n"
          "  certify lesson [--nodes 0,0.5,1 | --table T.json] [--rate 0.9] [--no-search] [certify options]\n"

@@ -94,7 +94,8 @@ TEST(GainCommandTest, BadUsageExitsWithStatus2) {
   for (const std::string& args : std::vector<std::string>{
            "gain", "gain " + ProblemPath("spring.json") + " --decay 1",
            "gain " + ProblemPath("gridded_pitch_axis.json"),
-           "gain " + ProblemPath("spring.json") + " --lyapunov poly:x"}) {
+           "gain " + ProblemPath("spring.json") + " --lyapunov poly:x",
+           "gain " + ProblemPath("spring.json") + " --refinement-steps 41"}) {
     const CliResult r = RunLpv(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out << r.err;
   }

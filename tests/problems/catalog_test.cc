@@ -159,16 +159,17 @@ TEST(CatalogTest, LpvtoolsRateBoundedGainHoldsOverTheWholeLoopBySecondOrderBound
   // The slack grew tenfold per round to 1 (gamma_c = 2 gamma_lmi); the
   // bisection after it finds a smaller certified gamma (measured 1.5487
   // against 2.8814), and without it gamma_c is 2 gamma_lmi. With the cell
-  // refinement it takes at most 3 steps whatever tighten_steps allows
-  // (issue 24 item 10: 20 steps of up to 200000 cells took 13.7 min on the
-  // ROLMIP mass-spring with an affine P): the same gamma as with 3.
-  L2GainOptions three = basis;
-  three.tighten_steps = 3;
-  const L2GainReport t = L2GainModel(e.problem.model, *solver, three);
+  // refinement it takes refinement_tighten_steps (default 3; issue 24 item
+  // 10: 20 steps of up to 200000 cells took 13.7 min on the ROLMIP
+  // mass-spring with an affine P); more steps never certify a larger gamma.
+  L2GainOptions more = basis;
+  more.refinement_tighten_steps = 8;
+  const L2GainReport t = L2GainModel(e.problem.model, *solver, more);
   ASSERT_EQ(t.verdict, Verdict::kFeasible) << t.summary;
-  EXPECT_EQ(t.gamma, r.gamma);
+  EXPECT_LE(t.gamma, r.gamma);
+  EXPECT_GE(t.gamma, t.gamma_lmi);
   L2GainOptions untightened = basis;
-  untightened.tighten_steps = 0;
+  untightened.refinement_tighten_steps = 0;
   const L2GainReport u = L2GainModel(e.problem.model, *solver, untightened);
   ASSERT_EQ(u.verdict, Verdict::kFeasible) << u.summary;
   EXPECT_NEAR(u.gamma, 2.0 * u.gamma_lmi, 1e-9 * u.gamma);
