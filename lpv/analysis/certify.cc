@@ -32,6 +32,26 @@ struct RoundOutcome {
   std::vector<Eigen::MatrixXd> P;
 };
 
+// The frozen-mode certificate (frozen_mode_certificate.h) of `feasibility`
+// (the kFeasibility form at these samples), checked like a solver's duals:
+// the infeasible verdict and *z when it passes, nullopt otherwise.
+std::optional<VerdictReport> CheckFrozenMode(const LmiProblem& feasibility, const MatrixFunction& A,
+                                             const LyapunovBasis& basis, const std::vector<Eigen::VectorXd>& samples,
+                                             const std::vector<Eigen::VectorXd>& rate_vertices,
+                                             const CertifyOptions& options, const std::string& label,
+                                             std::vector<Eigen::MatrixXd>* z) {
+  std::optional<std::vector<Eigen::MatrixXd>> candidate =
+      FrozenModeCertificate(A, basis, samples, rate_vertices, options.decay_rate);
+  if (!candidate) return std::nullopt;
+  LmiSolution dual;
+  dual.solver = label;
+  dual.lmi_duals = *candidate;
+  VerdictReport check = Verify(feasibility, dual, options.verdict);
+  if (check.verdict != Verdict::kInfeasible) return std::nullopt;
+  *z = std::move(*candidate);
+  return check;
+}
+
 RoundOutcome SolveRound(const MatrixFunction& A, const LyapunovBasis& basis,
                         const std::vector<Eigen::VectorXd>& samples, LmiSolver& solver,
                         const CertifyOptions& options, CertifyReport* report,
@@ -94,19 +114,11 @@ RoundOutcome SolveRound(const MatrixFunction& A, const LyapunovBasis& basis,
     report->lmi_verdict = Verify(feasibility.problem, second, options.verdict);
     std::vector<Eigen::MatrixXd> certificate = second.lmi_duals;
     if (report->lmi_verdict.verdict == Verdict::kUnknown) {
-      // A frozen mode at a sample with Re(lambda) + alpha >= 0 gives an exact
-      // certificate (frozen_mode_certificate.h) where the solver's duals
-      // fall short of the resolution; it is checked like theirs.
-      if (auto z = FrozenModeCertificate(A, basis, samples, report->rate_vertices, options.decay_rate)) {
-        LmiSolution dual;
-        dual.solver = second.solver + " + frozen-mode certificate";
-        dual.status = second.status;
-        dual.lmi_duals = *z;
-        const VerdictReport exact = Verify(feasibility.problem, dual, options.verdict);
-        if (exact.verdict == Verdict::kInfeasible) {
-          report->lmi_verdict = exact;
-          certificate = *z;
-        }
+      // The frozen mode's exact certificate where the solver's duals fall
+      // short of the resolution.
+      if (auto exact = CheckFrozenMode(feasibility.problem, A, basis, samples, report->rate_vertices, options,
+                                       second.solver + " + frozen-mode certificate", &certificate)) {
+        report->lmi_verdict = *exact;
       }
     }
     if (report->lmi_verdict.verdict == Verdict::kFeasible) {
@@ -275,26 +287,22 @@ bool CertifyConstant(const Eigen::MatrixXd& a, std::size_t dims, const CertifyOp
 // untouched) when there is no such mode or the check fails.
 bool ProveConstantInfeasible(const MatrixFunction& A, const CertifyOptions& options, CertifyReport* report) {
   const auto start = std::chrono::steady_clock::now();
-  const std::optional<std::vector<Eigen::MatrixXd>> z =
-      FrozenModeCertificate(A, report->basis, report->samples, report->rate_vertices, options.decay_rate);
-  if (!z) return false;
   LyapunovLmiOptions lmi_options;
   lmi_options.form = LyapunovLmiOptions::Form::kFeasibility;
   lmi_options.decay_rate = options.decay_rate;
   lmi_options.condition_bound = options.condition_bound;
   lmi_options.parameter_names = report->parameter_names;
   const LyapunovLmi feasibility = BuildLyapunovLmi(A, report->basis, report->samples, report->rate_vertices, lmi_options);
-  LmiSolution dual;
-  dual.solver = "frozen-mode certificate";
-  dual.lmi_duals = *z;
-  const VerdictReport check = Verify(feasibility.problem, dual, options.verdict);
-  if (check.verdict != Verdict::kInfeasible) return false;
-  report->lmi_verdict = check;
+  std::vector<Eigen::MatrixXd> z;
+  const std::optional<VerdictReport> check = CheckFrozenMode(feasibility.problem, A, report->basis, report->samples,
+                                                             report->rate_vertices, options, "frozen-mode certificate", &z);
+  if (!check) return false;
+  report->lmi_verdict = *check;
   report->verdict = Verdict::kInfeasible;
   report->guarantee = CertificateGuarantee::kNone;
-  report->infeasibility_certificate = *z;
+  report->infeasibility_certificate = std::move(z);
   report->rounds = 1;
-  report->solver = dual.solver;
+  report->solver = check->solver;
   report->solver_status = SolverStatus::kNotSet;
   report->lmi_margin = std::numeric_limits<double>::quiet_NaN();
   report->note = "A is constant and A + alpha I has an eigenvalue with real part >= 0: no Lyapunov function with this "
