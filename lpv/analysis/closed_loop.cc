@@ -23,6 +23,13 @@ MatrixFunctionPtr ClosedLoopFunction(MatrixFunctionPtr A, MatrixFunctionPtr Bu, 
   return Sum(std::move(A), Scaled(-1.0, Product(std::move(Bu), std::move(K))));
 }
 
+MatrixFunctionPtr ClosedLoopOutput(MatrixFunctionPtr C, MatrixFunctionPtr Du, MatrixFunctionPtr K) {
+  if (!C || !Du || !K || Du->rows() != C->rows() || Du->cols() != K->rows() || K->cols() != C->cols()) {
+    throw std::invalid_argument("ClosedLoopOutput: sizes of C, Du and K do not fit");
+  }
+  return Sum(std::move(C), Scaled(-1.0, Product(std::move(Du), std::move(K))));
+}
+
 MatrixFunctionPtr ClosedLoopFunction(const LpvModel& model, const GainTable& table,
                                      const std::string& model_source) {
   if (!model.has_bu()) {

@@ -21,6 +21,10 @@ MatrixFunctionPtr GainFunction(const GainTable& table);
 /// std::invalid_argument for inconsistent sizes.
 MatrixFunctionPtr ClosedLoopFunction(MatrixFunctionPtr A, MatrixFunctionPtr Bu, MatrixFunctionPtr K);
 
+/// The closed loop's performance output C - Du K for functions over the
+/// same parameters (Du p x m, K m x n; std::invalid_argument otherwise).
+MatrixFunctionPtr ClosedLoopOutput(MatrixFunctionPtr C, MatrixFunctionPtr Du, MatrixFunctionPtr K);
+
 /// The closed loop of a model (parameters, with Bu) and a table that
 /// matches it (lpv::CheckTableMatchesModel; InputError otherwise, and for a
 /// model without Bu).

@@ -19,6 +19,7 @@
 #include <string>
 
 #include "lpv/analysis/certify_json.h"
+#include "lpv/analysis/closed_loop.h"
 #include "lpv/analysis/l2_gain.h"
 #include "lpv/analysis/matrix_function.h"
 #include "lpv/core/error.h"
@@ -65,7 +66,7 @@ int RunGain(const Args& args) {
     const auto p = static_cast<Eigen::Index>(model.n_outputs());
     const MatrixFunctionPtr c = MakeFunction(model.c(), d);
     const MatrixFunctionPtr c_closed =
-        model.has_du() ? Sum(c, Scaled(-1.0, Product(MakeFunction(model.du(), d), loop.gain))) : c;
+        model.has_du() ? ClosedLoopOutput(c, MakeFunction(model.du(), d), loop.gain) : c;
     const MatrixFunctionPtr dw =
         model.has_d() ? MakeFunction(model.d(), d)
                       : MakeConstantFunction(Eigen::MatrixXd::Zero(p, static_cast<Eigen::Index>(model.n_disturbances())), d);

@@ -372,7 +372,7 @@ SynthesisReport Synthesize(const MatrixFunctionPtr& A, const MatrixFunctionPtr& 
   if (options.l2) {
     // Its L2 gain, with C_cl = C - Du K_table, by the analysis (its own P).
     const MatrixFunctionPtr K_table = GainFunction(*report.table);
-    const MatrixFunctionPtr c_closed = Sum(channel->C, Scaled(-1.0, Product(channel->Du, K_table)));
+    const MatrixFunctionPtr c_closed = ClosedLoopOutput(channel->C, channel->Du, K_table);
     L2GainOptions gain = options.l2_gain;
     gain.lyapunov = options.lyapunov;
     report.l2.certified = L2Gain(*closed, *channel->B, *c_closed, *channel->D, parameters, solver, gain);
