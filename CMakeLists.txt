@@ -29,7 +29,7 @@ include(cmake/lpv_arch.cmake)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(Boost 1.70 REQUIRED)
+find_package(Boost 1.70 REQUIRED COMPONENTS program_options)
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)  # campaign worker threads
 # Ipopt through pkg-config: it adds -DHAVE_CSTDDEF, without which Ipopt 3.11's headers fail.

@@ -76,5 +76,5 @@ set_property(SOURCE ${PROJECT_SOURCE_DIR}/lpv/analysis/evidence.cc APPEND PROPER
 file(GLOB LPV_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lpv/cli/*.cc)
 add_executable(lpv_cli ${LPV_CLI_SOURCES})
 set_target_properties(lpv_cli PROPERTIES OUTPUT_NAME lpv)
-target_link_libraries(lpv_cli PRIVATE lpv lpv_warnings)
+target_link_libraries(lpv_cli PRIVATE lpv lpv_warnings Boost::program_options)
 target_compile_definitions(lpv_cli PRIVATE LPV_VERSION_STRING="${PROJECT_VERSION}")

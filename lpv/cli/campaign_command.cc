@@ -26,9 +26,10 @@ namespace lpv::cli {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: lpv campaign FILE [--threads N] [--shard i/N] [--out RESULTS.json] [--csv FILE] [--quiet] [--json]\n"
-    "       lpv campaign merge RESULTS.json... [--out FILE] [--csv FILE] [--json]";
+const std::string& Usage() {
+  static const std::string usage = UsageText(Command("campaign"));
+  return usage;
+}
 
 void WriteJson(const std::string& path, const nlohmann::json& doc) {
   std::ofstream out(path);
@@ -49,7 +50,7 @@ std::pair<std::size_t, std::size_t> ParseShard(const std::string& text) {
     if (used != rest.size() || i < 0 || n < 1 || i >= n) throw std::invalid_argument("range");
     return {static_cast<std::size_t>(i), static_cast<std::size_t>(n)};
   } catch (const std::exception&) {
-    throw UsageError{"--shard must be i/N with 0 <= i < N (got '" + text + "')\n" + std::string(kUsage)};
+    throw UsageError{"--shard must be i/N with 0 <= i < N (got '" + text + "')\n" + Usage()};
   }
 }
 
@@ -68,12 +69,12 @@ int Report(const ParsedOptions& parsed, const std::string& name, const std::vect
 }  // namespace
 
 int RunCampaignCommand(const Args& args) {
-  const ParsedOptions parsed(args, {"--json", "--quiet"}, {"--threads", "--shard", "--out", "--csv"}, kUsage);
+  const ParsedOptions parsed(args, Command("campaign"));
   CheckOutputOptions(parsed, {"--out", "--csv"});
-  if (parsed.positional().empty()) throw UsageError{std::string(kUsage)};
+  if (parsed.positional().empty()) throw UsageError{Usage()};
   if (parsed.positional()[0] == "merge") {
-    if (parsed.positional().size() < 2) throw UsageError{"merge needs at least one results file\n" + std::string(kUsage)};
-    if (parsed.Has("--threads") || parsed.Has("--shard")) throw UsageError{"merge takes no --threads or --shard\n" + std::string(kUsage)};
+    if (parsed.positional().size() < 2) throw UsageError{"merge needs at least one results file\n" + Usage()};
+    if (parsed.Has("--threads") || parsed.Has("--shard")) throw UsageError{"merge takes no --threads or --shard\n" + Usage()};
     std::vector<nlohmann::json> docs;
     std::vector<std::string> sources(parsed.positional().begin() + 1, parsed.positional().end());
     for (const std::string& path : sources) {
@@ -95,7 +96,7 @@ int RunCampaignCommand(const Args& args) {
   CampaignRunOptions options;
   options.progress = StderrProgress(parsed, "campaign");
   options.threads = static_cast<std::size_t>(
-      parsed.Integer("--threads", 1, 256).value_or(std::max(1u, std::thread::hardware_concurrency())));
+      parsed.Integer("--threads").value_or(std::max(1u, std::thread::hardware_concurrency())));
   if (auto shard = parsed.Text("--shard")) std::tie(options.shard, options.shards) = ParseShard(*shard);
   const Campaign campaign = LoadCampaign(parsed.positional()[0]);
   const std::vector<CampaignResult> results = RunCampaign(campaign, options);

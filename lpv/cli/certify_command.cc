@@ -8,7 +8,7 @@
 //
 // Prints a report for people (verdict, guarantee, margin, frozen check,
 // worst frozen points, LMI rounds); --json prints lpv::CertifyReportJson
-// (keys "verdict", "margin", "frozen", ... as FORMATS.md requires).
+// (keys "verdict", "margin", "frozen", ... as docs/formats.md lists).
 // Exit status 0 whatever the verdict; 2 for bad usage or input.
 #include <cmath>
 #include <iostream>
@@ -33,27 +33,23 @@ namespace lpv::cli {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: lpv certify FILE [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] "
-    "[--condition-bound K] [--solver ipopt|csdp] [--max-cells N] [--polya D] [--whole-set refinement|polya]\n"
-    "       [--rate-term auto|vertices|slack] [--max-scalars M] [--no-nested] [--table TABLE.json] [--evidence DIR]\n"
-    "       [--quiet] [--json]\n"
-    "       lpv certify lesson [--nodes 0,0.5,1 | --table T.json] [--rate 0.9] [--no-search] [same options]";
+const std::string& Usage() {
+  static const std::string usage = UsageText(Command("certify"));
+  return usage;
+}
 
 }  // namespace
 
 int RunCertify(const Args& args) {
-  std::set<std::string> valued = CertifyValuedOptions();
-  valued.insert({"--nodes", "--rate", "--table"});
   // --quiet: certify prints no progress; accepted, as every long-running
   // command accepts it, so that scripts can pass it to all of them.
-  const ParsedOptions parsed(args, {"--json", "--no-search", "--no-nested", "--quiet"}, valued, kUsage);
+  const ParsedOptions parsed(args, Command("certify"));
   parsed.RequirePositional(1, "FILE");
   CheckOutputOptions(parsed, {}, {"--evidence"});
   if (parsed.positional()[0] == "lesson") return RunCertifyLesson(parsed, args);
   for (const char* lesson_only : {"--nodes", "--rate", "--no-search"}) {
     if (parsed.Has(lesson_only) || parsed.Flag(lesson_only)) {
-      throw UsageError{std::string(lesson_only) + " is only for 'lpv certify lesson' (" + kUsage + ")"};
+      throw UsageError{std::string(lesson_only) + " is only for 'lpv certify lesson' (" + Usage() + ")"};
     }
   }
   const CertifySetup setup = ParseCertifySetup(parsed);

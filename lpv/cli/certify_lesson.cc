@@ -57,7 +57,7 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
     nodes = ParseNumberList("certify lesson", "--nodes", *text);
     lesson::ValidateLessonNodes(nodes, "certify lesson: --nodes '" + *text + "'");
   }
-  const double rate = parsed.Number("--rate", 0.0, 1e6).value_or(lesson::kScheduleRateLimit);
+  const double rate = parsed.Number("--rate").value_or(lesson::kScheduleRateLimit);
   const CertifySetup setup = ParseCertifySetup(parsed);
   if (setup.options.box_conditions == CertifyOptions::BoxConditions::kPolya) {
     throw UsageError{"--whole-set polya needs a polynomial A; the lesson's loop (rational in rho, with an "

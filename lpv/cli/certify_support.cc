@@ -27,22 +27,16 @@ void PrintPoint(std::ostream& out, const char* what, const FrozenPointReport& p)
 
 }  // namespace
 
-std::set<std::string> CertifyValuedOptions() {
-  return {"--lyapunov", "--decay", "--condition-bound", "--solver", "--max-cells", "--evidence", "--polya", "--whole-set",
-          "--rate-term", "--max-scalars"};
-}
-
 CertifySetup ParseCertifySetup(const ParsedOptions& parsed) {
   CertifySetup setup;
-  const double inf = std::numeric_limits<double>::infinity();
   if (auto text = parsed.Text("--lyapunov")) {
     setup.options.lyapunov = LyapunovClass::Parse(*text, "command line");
   }
-  if (auto v = parsed.Number("--decay", 0.0, inf)) setup.options.decay_rate = *v;
-  if (auto v = parsed.Number("--condition-bound", 1.0, inf, true)) setup.options.condition_bound = *v;
-  if (auto v = parsed.Integer("--max-cells", 1, 100000000)) setup.options.whole_set.max_cells = *v;
-  if (auto v = parsed.Integer("--polya", 0, 12)) setup.options.polya_order = static_cast<int>(*v);
-  if (auto v = parsed.Integer("--max-scalars", 1, 100000000)) setup.options.max_lmi_scalars = *v;
+  if (auto v = parsed.Number("--decay")) setup.options.decay_rate = *v;
+  if (auto v = parsed.Number("--condition-bound")) setup.options.condition_bound = *v;
+  if (auto v = parsed.Integer("--max-cells")) setup.options.whole_set.max_cells = *v;
+  if (auto v = parsed.Integer("--polya")) setup.options.polya_order = static_cast<int>(*v);
+  if (auto v = parsed.Integer("--max-scalars")) setup.options.max_lmi_scalars = *v;
   if (parsed.Flag("--no-nested")) setup.options.nested_classes = false;
   if (auto text = parsed.Text("--whole-set")) {
     if (*text == "polya") {

@@ -21,19 +21,15 @@
 
 namespace lpv::cli {
 
-/// --lyapunov, --decay, --condition-bound, --solver, --max-cells, --evidence,
-/// --polya (Polya order for a parameter-dependent P on a polytope),
-/// --whole-set, --rate-term (auto|vertices|slack: the rate term of a
-/// parameter-dependent P on a polytope).
-std::set<std::string> CertifyValuedOptions();
-
 struct CertifySetup {
   CertifyOptions options;
   std::string solver = "ipopt";
 };
 
-/// Reads the options of CertifyValuedOptions (UsageError for bad values;
-/// InputError for a bad --lyapunov class).
+/// Reads the options certify and search share (--lyapunov, --decay,
+/// --condition-bound, --solver, --max-cells, --polya, --whole-set,
+/// --rate-term, --max-scalars, --no-nested; command_spec.cc): UsageError
+/// for bad values, InputError for a bad --lyapunov class.
 CertifySetup ParseCertifySetup(const ParsedOptions& parsed);
 
 /// "lpv COMMAND ARGS..." for the record of an evidence package.

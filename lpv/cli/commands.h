@@ -1,5 +1,5 @@
 // Subcommands of the `lpv` program. Each takes the arguments after its name
-// and returns the process exit status (FORMATS.md): 0 when the command ran
+// and returns the process exit status (docs/cli.md): 0 when the command ran
 // (whatever the verdict), 2 for bad input or usage, 1 for internal failures,
 // 3 when a certified output that was asked for (a table under a name that
 // claims a certificate) could not be written because the result is not
@@ -26,7 +26,7 @@ using Args = std::vector<std::string>;
 ///  [--duration T] [--csv FILE] [--json]`
 int RunSimulate(const Args& args);
 /// `lpv validate FILE [--json]`: loads an lpv-problem/1 file with every check
-/// of FORMATS.md and prints a summary of what it holds.
+/// of docs/formats.md and prints a summary of what it holds.
 int RunValidate(const Args& args);
 /// `lpv export-sdpa FILE OUT [--decay A] [--condition-bound K] [--json]`:
 /// writes the quadratic-stability LMI of the file's A (constant P at the

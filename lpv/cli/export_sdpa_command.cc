@@ -29,8 +29,10 @@ namespace lpv::cli {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: lpv export-sdpa FILE OUT [--decay A] [--condition-bound K] [--json]";
+const std::string& Usage() {
+  static const std::string usage = UsageText(Command("export-sdpa"));
+  return usage;
+}
 
 struct ExportSdpaArgs {
   std::string path;
@@ -40,17 +42,16 @@ struct ExportSdpaArgs {
 };
 
 ExportSdpaArgs Parse(const Args& args) {
-  const ParsedOptions parsed(args, {"--json"}, {"--decay", "--condition-bound"}, kUsage);
+  const ParsedOptions parsed(args, Command("export-sdpa"));
   if (parsed.positional().size() == 2) CheckOutputPath(parsed.positional()[1], "OUT");
-  if (parsed.positional().empty()) throw UsageError{std::string("missing FILE and OUT (") + kUsage + ")"};
+  if (parsed.positional().empty()) throw UsageError{std::string("missing FILE and OUT (") + Usage() + ")"};
   parsed.RequirePositional(2, "OUT");
   ExportSdpaArgs result;
   result.path = parsed.positional()[0];
   result.output = parsed.positional()[1];
   result.json = parsed.Flag("--json");
-  const double inf = std::numeric_limits<double>::infinity();
-  if (auto v = parsed.Number("--decay", 0.0, inf)) result.options.decay_rate = *v;
-  if (auto v = parsed.Number("--condition-bound", 1.0, inf, true)) result.options.condition_bound = *v;
+  if (auto v = parsed.Number("--decay")) result.options.decay_rate = *v;
+  if (auto v = parsed.Number("--condition-bound")) result.options.condition_bound = *v;
   return result;
 }
 

@@ -58,9 +58,10 @@ namespace lpv::cli {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: lpv falsify FILE|lesson [--table T.json] [--rate NU] [--horizon T] [--waypoints K] [--starts N] [--seed S] "
-    "[--csv FILE] [--quiet] [--json]; lesson and lpv-nonlinear/1 files also [--amplitudes A1,A2,...] [--refine N]";
+const std::string& Usage() {
+  static const std::string usage = UsageText(Command("falsify"));
+  return usage;
+}
 
 nlohmann::ordered_json Rows(const Eigen::MatrixXd& m) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -121,7 +122,7 @@ NonlinearFalsifyOptions NonlinearOptions(const ParsedOptions& parsed, const Fals
   NonlinearFalsifyOptions options;
   options.search = search;
   if (const auto text = parsed.Text("--amplitudes")) options.amplitudes = ParseNumberList("falsify", "--amplitudes", *text);
-  options.refine_evaluations = static_cast<int>(parsed.Integer("--refine", 0, 100000).value_or(0));
+  options.refine_evaluations = static_cast<int>(parsed.Integer("--refine").value_or(0));
   return options;
 }
 
@@ -147,7 +148,7 @@ int RunFalsifyLesson(const ParsedOptions& parsed, FalsifyOptions search) {
 
 // `lpv falsify FILE ...` for an lpv-nonlinear/1 file.
 int RunFalsifyNonlinearFile(const ParsedOptions& parsed, const NonlinearProblem& problem, const FalsifyOptions& search) {
-  if (parsed.Has("--table")) throw UsageError{"--table applies to lpv-problem/1 files and 'lesson'\n" + std::string(kUsage)};
+  if (parsed.Has("--table")) throw UsageError{"--table applies to lpv-problem/1 files and 'lesson'\n" + Usage()};
   const NonlinearFalsifyOptions options = NonlinearOptions(parsed, search);
   const ScheduleSpace space = ScheduleSpace::FromParameters(problem.parameters, search.rate);
   const NonlinearFalsifyReport r = FalsifyNonlinear(problem.Loop(), space, options);
@@ -157,26 +158,23 @@ int RunFalsifyNonlinearFile(const ParsedOptions& parsed, const NonlinearProblem&
 }  // namespace
 
 int RunFalsify(const Args& args) {
-  const ParsedOptions parsed(args, {"--json", "--quiet"},
-                             {"--rate", "--horizon", "--waypoints", "--starts", "--seed", "--csv", "--table", "--amplitudes",
-                              "--refine"},
-                             kUsage);
+  const ParsedOptions parsed(args, Command("falsify"));
   parsed.RequirePositional(1, "FILE or lesson");
   CheckOutputOptions(parsed, {"--csv"});
   FalsifyOptions options;
   options.progress = StderrProgress(parsed, "falsify");
-  options.rate = parsed.Number("--rate", 0.0, 1e12).value_or(std::numeric_limits<double>::quiet_NaN());
-  options.horizon = parsed.Number("--horizon", 0.0, 1e9, true).value_or(0.0);
-  options.max_waypoints = static_cast<int>(parsed.Integer("--waypoints", 1, 8).value_or(options.max_waypoints));
-  options.random_starts = static_cast<int>(parsed.Integer("--starts", 0, 10000).value_or(options.random_starts));
-  options.seed = static_cast<std::uint64_t>(parsed.Integer("--seed", 0, 1L << 53).value_or(1));
+  options.rate = parsed.Number("--rate").value_or(std::numeric_limits<double>::quiet_NaN());
+  options.horizon = parsed.Number("--horizon").value_or(0.0);
+  options.max_waypoints = static_cast<int>(parsed.Integer("--waypoints").value_or(options.max_waypoints));
+  options.random_starts = static_cast<int>(parsed.Integer("--starts").value_or(options.random_starts));
+  options.seed = static_cast<std::uint64_t>(parsed.Integer("--seed").value_or(1));
   const std::string file = parsed.positional()[0];
   if (file == "lesson") return RunFalsifyLesson(parsed, options);
   const std::string text = ReadInputFile(file, "problem file");
   if (IsNonlinearProblemText(text)) return RunFalsifyNonlinearFile(parsed, ParseNonlinearProblem(text, file), options);
   if (parsed.Has("--amplitudes") || parsed.Has("--refine")) {
     throw UsageError{"--amplitudes and --refine apply to nonlinear loops ('lesson', lpv-nonlinear/1 files) only\n" +
-                     std::string(kUsage)};
+                     Usage()};
   }
   const LpvProblem problem = ParseProblem(text, file);
   std::string subject = problem.model.name();

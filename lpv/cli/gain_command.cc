@@ -32,23 +32,18 @@ namespace lpv::cli {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: lpv gain FILE [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--polya D] [--solver ipopt|csdp] [--max-cells N] "
-    "[--table TABLE.json] [--refinement-steps N] [--quiet] [--json]";
-
 }  // namespace
 
 int RunGain(const Args& args) {
   // --quiet: gain prints no progress; accepted as by every long-running command.
-  const ParsedOptions parsed(args, {"--json", "--quiet"}, {"--lyapunov", "--solver", "--max-cells", "--polya", "--table", "--refinement-steps"},
-                             kUsage);
+  const ParsedOptions parsed(args, Command("gain"));
   parsed.RequirePositional(1, "FILE");
   const CertifySetup setup = ParseCertifySetup(parsed);
   L2GainOptions options;
   options.lyapunov = setup.options.lyapunov;
   options.whole_set = setup.options.whole_set;
   options.polya_order = setup.options.polya_order;
-  if (auto steps = parsed.Integer("--refinement-steps", 0, 40)) options.refinement_tighten_steps = static_cast<int>(*steps);
+  if (auto steps = parsed.Integer("--refinement-steps")) options.refinement_tighten_steps = static_cast<int>(*steps);
   const std::string& path = parsed.positional()[0];
   const LpvProblem problem = LoadProblemFile(path);
   std::unique_ptr<LmiSolver> solver = MakeNamedSolver(setup.solver);

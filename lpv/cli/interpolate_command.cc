@@ -43,9 +43,10 @@ namespace lpv::cli {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: lpv interpolate FILE --table T.json [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] "
-    "[--subdivisions S] [--samples Q] [--no-falsify] [--table-out OUT.json] [--solver ipopt|csdp] [--quiet] [--json]";
+const std::string& Usage() {
+  static const std::string usage = UsageText(Command("interpolate"));
+  return usage;
+}
 
 nlohmann::ordered_json LoopJson(const CertifyReport& c, bool falsified, const FalsifyReport& f) {
   nlohmann::ordered_json j;
@@ -78,18 +79,16 @@ void PrintLoop(const char* name, const CertifyReport& c, bool falsified, const F
 }  // namespace
 
 int RunInterpolate(const Args& args) {
-  const ParsedOptions parsed(args, {"--json", "--no-falsify", "--quiet"},
-                             {"--table", "--lyapunov", "--decay", "--subdivisions", "--samples", "--table-out", "--solver"},
-                             kUsage);
+  const ParsedOptions parsed(args, Command("interpolate"));
   parsed.RequirePositional(1, "FILE");
   const std::optional<std::string> table_path = parsed.Text("--table");
-  if (!table_path) throw UsageError{std::string("--table T.json is required\n") + kUsage};
+  if (!table_path) throw UsageError{std::string("--table T.json is required\n") + Usage()};
   InterpolationOptions options;
   options.falsifier.progress = StderrProgress(parsed, "interpolate");
   if (auto c = parsed.Text("--lyapunov")) options.certify.lyapunov = LyapunovClass::Parse(*c, "interpolate --lyapunov");
-  options.decay_rate = parsed.Number("--decay", 0.0, 1e6).value_or(0.0);
-  options.table_subdivisions = static_cast<int>(parsed.Integer("--subdivisions", 1, 1000).value_or(options.table_subdivisions));
-  options.cell_samples = static_cast<int>(parsed.Integer("--samples", 1, 1000).value_or(options.cell_samples));
+  options.decay_rate = parsed.Number("--decay").value_or(0.0);
+  options.table_subdivisions = static_cast<int>(parsed.Integer("--subdivisions").value_or(options.table_subdivisions));
+  options.cell_samples = static_cast<int>(parsed.Integer("--samples").value_or(options.cell_samples));
   options.falsify = !parsed.Flag("--no-falsify");
   std::unique_ptr<LmiSolver> solver = MakeNamedSolver(parsed.Text("--solver").value_or("ipopt"));
   const std::string file = parsed.positional()[0];

@@ -40,9 +40,10 @@ namespace lpv::cli {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: lpv rates FILE|lesson [--table T.json] [--classes 'C1;C2;...'] [--nodes 0,0.5,1] [--tol T] [--solver ipopt|csdp] "
-    "[--csv FILE] [--quiet] [--json]";
+const std::string& Usage() {
+  static const std::string usage = UsageText(Command("rates"));
+  return usage;
+}
 
 std::vector<LyapunovClass> ParseClasses(const std::string& text) {
   std::vector<LyapunovClass> out;
@@ -78,14 +79,13 @@ void WriteHistory(const std::string& path, const RateBracketReport& r) {
 }  // namespace
 
 int RunRates(const Args& args) {
-  const ParsedOptions parsed(args, {"--json", "--quiet"}, {"--classes", "--nodes", "--tol", "--solver", "--csv", "--table"},
-                             kUsage);
+  const ParsedOptions parsed(args, Command("rates"));
   parsed.RequirePositional(1, "FILE or lesson");
   CheckOutputOptions(parsed, {"--csv"});
   RateBracketOptions options;
   options.progress = StderrProgress(parsed, "rates");
   if (auto text = parsed.Text("--classes")) options.classes = ParseClasses(*text);
-  options.search.tolerance = parsed.Number("--tol", 0.0, 1.0, true).value_or(options.search.tolerance);
+  options.search.tolerance = parsed.Number("--tol").value_or(options.search.tolerance);
   options.tolerance = std::max(options.tolerance, options.search.tolerance);
   const std::string solver_name = parsed.Text("--solver").value_or("ipopt");
   std::unique_ptr<LmiSolver> solver = MakeNamedSolver(solver_name);
@@ -93,7 +93,7 @@ int RunRates(const Args& args) {
   RateBracketReport r;
   std::string name = subject;
   if (subject == "lesson" && parsed.Has("--table")) {
-    throw UsageError{"--table applies to a FILE only\n" + std::string(kUsage)};
+    throw UsageError{"--table applies to a FILE only\n" + Usage()};
   }
   if (subject == "lesson") {
     std::vector<double> nodes = lesson::DefaultLessonNodes();
@@ -105,7 +105,7 @@ int RunRates(const Args& args) {
     r = RateBrackets(*closed, lesson::LessonParameters(lesson::kScheduleRateLimit, nodes), *solver, options);
     name = "the lesson's table";
   } else {
-    if (parsed.Has("--nodes")) throw UsageError{"--nodes applies to 'lesson' only\n" + std::string(kUsage)};
+    if (parsed.Has("--nodes")) throw UsageError{"--nodes applies to 'lesson' only\n" + Usage()};
     const LpvProblem problem = LoadProblemFile(subject);
     if (auto table_path = parsed.Text("--table")) {
       const GainTable table = GainTable::Load(*table_path);

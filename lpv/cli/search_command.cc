@@ -30,28 +30,25 @@ namespace lpv::cli {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: lpv search FILE --over rate|rate:NAME|range:NAME|decay [--tol T] [--quiet] "
-    "[--max-evaluations N] [--no-warm-start] [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] [--condition-bound K] "
-    "[--solver ipopt|csdp] [--max-cells N] [--polya D] [--whole-set refinement|polya] [--table TABLE.json] [--json]";
+const std::string& Usage() {
+  static const std::string usage = UsageText(Command("search"));
+  return usage;
+}
 
 }  // namespace
 
 int RunSearch(const Args& args) {
-  std::set<std::string> valued = CertifyValuedOptions();
-  valued.erase("--evidence");  // a search packages nothing: refused, not ignored
-  valued.insert({"--over", "--tol", "--max-evaluations", "--table"});
-  const ParsedOptions parsed(args, {"--json", "--no-warm-start", "--quiet", "--no-nested"}, valued, kUsage);
+  const ParsedOptions parsed(args, Command("search"));
   parsed.RequirePositional(1, "FILE");
   const std::optional<std::string> over = parsed.Text("--over");
-  if (!over) throw UsageError{std::string("missing --over (") + kUsage + ")"};
+  if (!over) throw UsageError{std::string("missing --over (") + Usage() + ")"};
   const SearchTarget target = SearchTarget::Parse(*over, "command line");
   const CertifySetup setup = ParseCertifySetup(parsed);
   SearchOptions options;
   options.progress = StderrProgress(parsed, "search");
   options.certify = setup.options;
-  if (auto v = parsed.Number("--tol", 0.0, 0.5, true)) options.tolerance = *v;
-  if (auto v = parsed.Integer("--max-evaluations", 1, 1000)) options.max_evaluations = static_cast<int>(*v);
+  if (auto v = parsed.Number("--tol")) options.tolerance = *v;
+  if (auto v = parsed.Integer("--max-evaluations")) options.max_evaluations = static_cast<int>(*v);
   options.warm_start = !parsed.Flag("--no-warm-start");
   if (target.kind == SearchTarget::Kind::kDecay && parsed.Has("--decay")) {
     throw UsageError{"--decay cannot be given with --over decay"};

@@ -1,6 +1,6 @@
 // `lpv simulate lesson [--nodes 0,0.5,1 | --table T.json] [--integrator rk4|cvode]
 //  [--dt 0.002] [--duration 40] [--csv FILE] [--json] [--rtol 1e-8] [--atol 1e-10]`
-// (FORMATS.md, "The lesson's example as a built-in"): runs the lesson's
+// (docs/formats.md): runs the lesson's
 // scenario through the lpv runtime and prints its metrics; with --table, with
 // that gain table (one axis rho, K 1 x 2, Kr 1 x 1, e.g. from `lpv synthesize
 // lesson --table-out`) instead of the pole-placement design.
@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "lpv/cli/commands.h"
+#include "lpv/cli/option_parser.h"
 #include "lpv/cli/output_path.h"
 #include "lpv/cli/number_parsing.h"
 #include "lpv/core/error.h"
@@ -62,13 +63,6 @@ struct SimulateArgs {
   bool json = false;
 };
 
-// Parses a whole string as a finite double; throws InputError naming `option`.
-double ParseNumber(const std::string& option, const std::string& text) {
-  const std::optional<double> value = ParseFiniteNumber(text);
-  if (!value) ThrowInputError(kSource, option, "not a finite number", "'" + text + "'");
-  return *value;
-}
-
 std::vector<double> ParseNodes(const std::string& text) {
   std::vector<double> nodes = ParseNumberList(kSource, "--nodes", text);
   lesson::ValidateLessonNodes(nodes, std::string(kSource) + ": --nodes '" + text + "'");
@@ -76,65 +70,29 @@ std::vector<double> ParseNodes(const std::string& text) {
 }
 
 SimulateArgs Parse(const Args& args) {
-  if (args.empty()) throw UsageError{"missing problem name (known: lesson)"};
-  if (args[0] != "lesson") {
-    throw UsageError{"unknown problem '" + args[0] + "' (known: lesson)"};
+  const ParsedOptions options(args, Command("simulate"));
+  if (options.positional().empty()) throw UsageError{"missing problem name (known: lesson)"};
+  if (options.positional()[0] != "lesson") {
+    throw UsageError{"unknown problem '" + options.positional()[0] + "' (known: lesson)"};
   }
+  options.RequirePositional(1, "the problem name");
   SimulateArgs parsed;
-  std::set<std::string> seen;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    std::string option = args[i];
-    std::optional<std::string> value;
-    const std::size_t equals = option.find('=');
-    if (option.rfind("--", 0) == 0 && equals != std::string::npos) {
-      value = option.substr(equals + 1);
-      option = option.substr(0, equals);
-    }
-    const bool known = option == "--json" || option == "--nodes" || option == "--integrator" ||
-                       option == "--dt" || option == "--duration" || option == "--csv" ||
-                       option == "--rtol" || option == "--atol" || option == "--table";
-    if (!known) throw UsageError{"unknown option '" + args[i] + "'"};
-    // A repeated option would silently override the first value.
-    if (!seen.insert(option).second) throw UsageError{option + " given more than once"};
-    if (option == "--json") {
-      if (value) throw UsageError{"--json takes no value (got '" + *value + "')"};
-      parsed.json = true;
-      continue;
-    }
-    if (!value) {
-      if (i + 1 >= args.size()) throw UsageError{option + " needs a value"};
-      value = args[++i];
-    }
-    if (option == "--nodes") {
-      parsed.scenario.nodes = ParseNodes(*value);
-    } else if (option == "--integrator") {
-      if (*value != "rk4" && *value != "cvode") {
-        ThrowInputError(kSource, "--integrator", "must be rk4 or cvode", "'" + *value + "'");
-      }
-      parsed.integrator = *value;
-    } else if (option == "--dt") {
-      parsed.scenario.dt = ParseNumber(option, *value);
-      if (!(parsed.scenario.dt > 0.0)) {
-        ThrowInputError(kSource, "--dt", "must be > 0", *value);
-      }
-    } else if (option == "--duration") {
-      parsed.scenario.duration = ParseNumber(option, *value);
-      if (!(parsed.scenario.duration > 0.0)) {
-        ThrowInputError(kSource, "--duration", "must be > 0", *value);
-      }
-    } else if (option == "--csv") {
-      if (value->empty()) throw UsageError{"--csv needs a file name"};
-      parsed.csv_path = *value;
-      CheckOutputPath(parsed.csv_path, "--csv");
-    } else if (option == "--table") {
-      parsed.scenario.table = std::make_shared<const GainTable>(GainTable::Load(*value));
-    } else if (option == "--rtol") {
-      parsed.rtol = ParseNumber(option, *value);
-    } else if (option == "--atol") {
-      parsed.atol = ParseNumber(option, *value);
-    }
+  parsed.json = options.Flag("--json");
+  if (auto text = options.Text("--nodes")) parsed.scenario.nodes = ParseNodes(*text);
+  if (auto text = options.Text("--integrator")) parsed.integrator = *text;
+  if (auto dt = options.Number("--dt")) parsed.scenario.dt = *dt;
+  if (auto duration = options.Number("--duration")) parsed.scenario.duration = *duration;
+  if (auto csv = options.Text("--csv")) {
+    if (csv->empty()) throw UsageError{"--csv needs a file name"};
+    parsed.csv_path = *csv;
+    CheckOutputPath(parsed.csv_path, "--csv");
   }
-  if (parsed.scenario.table && seen.count("--nodes")) {
+  if (auto table = options.Text("--table")) {
+    parsed.scenario.table = std::make_shared<const GainTable>(GainTable::Load(*table));
+  }
+  parsed.rtol = options.Number("--rtol");
+  parsed.atol = options.Number("--atol");
+  if (parsed.scenario.table && options.Has("--nodes")) {
     throw UsageError{"--nodes and --table exclude each other (the table has its nodes)"};
   }
   if (parsed.scenario.dt > parsed.scenario.duration) {

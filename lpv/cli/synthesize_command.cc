@@ -52,22 +52,22 @@ namespace lpv::cli {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: lpv synthesize FILE|lesson [--lyapunov constant|affine|poly:G|basis:F1,F2,...] [--decay A] [--effort MU] "
-    "[--damping Z] [--max-frequency W] [--l2] [--polya D] [--table-out T.json] [--evidence DIR] [--solver ipopt|csdp] [--json]; lesson also [--nodes 0,0.5,1] "
-    "[--rate 0.9]";
+const std::string& Usage() {
+  static const std::string usage = UsageText(Command("synthesize"));
+  return usage;
+}
 
 }  // namespace
 
 SynthesisOptions ParseSynthesisOptions(const ParsedOptions& parsed, double default_decay) {
   SynthesisOptions options;
   if (auto c = parsed.Text("--lyapunov")) options.lyapunov = LyapunovClass::Parse(*c, "synthesize --lyapunov");
-  options.decay_rate = parsed.Number("--decay", 0.0, 1e6).value_or(default_decay);
-  options.effort_bound = parsed.Number("--effort", 0.0, 1e12, true).value_or(options.effort_bound);
-  options.region.min_damping = parsed.Number("--damping", 0.0, 0.999999).value_or(0.0);
-  if (auto d = parsed.Integer("--polya", 0, 8)) options.polya_order = static_cast<int>(*d);
+  options.decay_rate = parsed.Number("--decay").value_or(default_decay);
+  options.effort_bound = parsed.Number("--effort").value_or(options.effort_bound);
+  options.region.min_damping = parsed.Number("--damping").value_or(0.0);
+  if (auto d = parsed.Integer("--polya")) options.polya_order = static_cast<int>(*d);
   options.region.max_frequency =
-      parsed.Number("--max-frequency", 0.0, 1e12, true).value_or(std::numeric_limits<double>::infinity());
+      parsed.Number("--max-frequency").value_or(std::numeric_limits<double>::infinity());
   return options;
 }
 
@@ -117,23 +117,20 @@ void PrintGains(std::ostream& out, const SynthesisReport& r, const LpvModel& mod
 }
 
 int RunSynthesize(const Args& args) {
-  const ParsedOptions parsed(args, {"--json", "--l2"},
-                             {"--lyapunov", "--decay", "--effort", "--table-out", "--solver", "--nodes", "--rate", "--damping",
-                              "--max-frequency", "--polya", "--evidence"},
-                             kUsage);
+  const ParsedOptions parsed(args, Command("synthesize"));
   CheckOutputOptions(parsed, {"--table-out"}, {"--evidence"});
   parsed.RequirePositional(1, "FILE or lesson");
   if (parsed.positional()[0] == "lesson") {
-    if (parsed.Flag("--l2")) throw UsageError{"--l2 needs a problem file with the channel w -> z (B, C)\n" + std::string(kUsage)};
+    if (parsed.Flag("--l2")) throw UsageError{"--l2 needs a problem file with the channel w -> z (B, C)\n" + Usage()};
     if (parsed.Has("--evidence")) {
       throw UsageError{"--evidence applies to problem files (for the lesson: save the table with --table-out and run "
-                       "lpv certify on it)\n" + std::string(kUsage)};
+                       "lpv certify on it)\n" + Usage()};
     }
-    if (parsed.Has("--polya")) throw UsageError{"--polya applies to polytopic problem files\n" + std::string(kUsage)};
+    if (parsed.Has("--polya")) throw UsageError{"--polya applies to polytopic problem files\n" + Usage()};
     return RunSynthesizeLesson(parsed);
   }
   if (parsed.Has("--nodes") || parsed.Has("--rate")) {
-    throw UsageError{"--nodes and --rate apply to 'lesson' only\n" + std::string(kUsage)};
+    throw UsageError{"--nodes and --rate apply to 'lesson' only\n" + Usage()};
   }
   SynthesisOptions options = ParseSynthesisOptions(parsed, 0.0);
   options.l2 = parsed.Flag("--l2");
@@ -143,7 +140,7 @@ int RunSynthesize(const Args& args) {
   const LpvProblem problem = ParseProblem(bytes, file);
   const bool polytope = problem.model.scheduling() == LpvModel::Scheduling::kSimplex;
   if (parsed.Has("--polya") && !polytope) {
-    throw UsageError{"--polya applies to polytopic models (" + file + " is over a parameter box)\n" + std::string(kUsage)};
+    throw UsageError{"--polya applies to polytopic models (" + file + " is over a parameter box)\n" + Usage()};
   }
   if (parsed.Has("--evidence") && polytope) {
     ThrowInputError(file, "--evidence", "not implemented for polytopic models (vertex gains have no gain table to package)");

@@ -106,7 +106,7 @@ int RunSynthesizeLesson(const ParsedOptions& parsed) {
     nodes = ParseNumberList("synthesize lesson", "--nodes", *text);
     lesson::ValidateLessonNodes(nodes, "synthesize lesson: --nodes '" + *text + "'");
   }
-  const double rate = parsed.Number("--rate", 0.0, 1e6).value_or(lesson::kScheduleRateLimit);
+  const double rate = parsed.Number("--rate").value_or(lesson::kScheduleRateLimit);
   SynthesisOptions options = ParseSynthesisOptions(parsed, 1.0);
   const GainTable design = lesson::MakeLessonGainTable(nodes);
   options.tracked_output = Eigen::MatrixXd(1, 2);

@@ -1,5 +1,5 @@
 // `lpv validate FILE [--json]`: loads an lpv-problem/1 file with every check
-// of FORMATS.md (lpv::LoadProblemFile) and prints what it holds: the name,
+// of docs/formats.md (lpv::LoadProblemFile) and prints what it holds: the name,
 // the parameters (range, nominal, rate bound, grid) or the simplex, the
 // signals and each matrix's form and size.
 //
@@ -34,6 +34,7 @@
 
 #include "lpv/campaign/campaign.h"
 #include "lpv/cli/commands.h"
+#include "lpv/cli/option_parser.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
 #include "lpv/core/internal/json_text.h"
@@ -53,22 +54,11 @@ struct ValidateArgs {
 };
 
 ValidateArgs ParseValidateArgs(const Args& args) {
+  const ParsedOptions options(args, Command("validate"));
+  options.RequirePositional(1, "FILE");
   ValidateArgs parsed;
-  bool have_path = false;
-  for (const std::string& arg : args) {
-    if (arg == "--json") {
-      parsed.json = true;
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      throw UsageError{"unknown option '" + arg + "' (usage: lpv validate FILE [--json])"};
-    } else if (have_path) {
-      throw UsageError{"more than one FILE given ('" + parsed.path + "', '" + arg +
-                       "'; usage: lpv validate FILE [--json])"};
-    } else {
-      parsed.path = arg;
-      have_path = true;
-    }
-  }
-  if (!have_path) throw UsageError{"missing FILE (usage: lpv validate FILE [--json])"};
+  parsed.path = options.positional()[0];
+  parsed.json = options.Flag("--json");
   return parsed;
 }
 

@@ -38,8 +38,6 @@ namespace lpv::cli {
 
 namespace {
 
-constexpr const char* kUsage = "usage: lpv verify DIR [--json]";
-
 // The system of the package, rebuilt from its copied files and the model's
 // own data (never from the editable document).
 EvidenceSystem RebuildSystem(const EvidencePackage& package, const std::string& dir) {
@@ -88,7 +86,7 @@ EvidenceSystem RebuildSystem(const EvidencePackage& package, const std::string& 
 }  // namespace
 
 int RunVerify(const Args& args) {
-  const ParsedOptions parsed(args, {"--json"}, {}, kUsage);
+  const ParsedOptions parsed(args, Command("verify"));
   parsed.RequirePositional(1, "DIR");
   const std::string& dir = parsed.positional()[0];
   const bool json = parsed.Flag("--json");
