@@ -12,7 +12,7 @@
 # the whitening's triangular solves, the stage QR) are Eigen code, and Eigen
 # picks its vector kernels at compile time. On the LMI benchmark's n = 12..16
 # cases they were 1.4-2.1x faster with the machine's vector units
-# (solvers/ipopt/NOTES.md). The README's commands build lpv on the machine that
+# (docs/ipopt_backend.md). The README's commands build lpv on the machine that
 # runs it, so the configuring machine's instruction set is the right default
 # (the choice GROMACS makes for its SIMD level); a liblpv built for x86-64-v3
 # refuses, with a message, to load on a CPU without it (lpv/core/build_info.cc)

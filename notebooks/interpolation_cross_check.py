@@ -5,9 +5,9 @@ with CVXOPT, on problems/interpolation/two_input_oscillator*.json.
 Needs numpy and cvxopt (not part of the test suite's dependencies; on Debian:
 apt-get install python3-cvxopt). Prints the LMI's optimum t* at the file's
 rate bound (0.3 /s) with 9 samples per cell and I/1e4 <= Y_c <= I, which
-tests/synthesis/gain_interpolation_test.cc compares with both lpv backends
-(measured 2026-12-15 with CVXOPT 1.3.0: 0.15699736), and the largest rate at
-which the margin stays positive (0.596 /s with 21 samples).
+tests/synthesis/gain_interpolation_test.cc compares with both lpv backends,
+and the largest rate at which the margin stays positive (the figures:
+docs/guide.md, "Stability-preserving interpolation").
 
 The LMI: nodes rho = 0, 1; Y(rho) = (1 - rho) Y0 + rho Y1,
 W = (1 - rho) K0 Y0 + rho K1 Y1; at every sample and rate v = +-nu,

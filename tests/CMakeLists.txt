@@ -67,3 +67,14 @@ if(Python3_Interpreter_FOUND)
                    $<TARGET_FILE:lpv_cli> ${CMAKE_CURRENT_BINARY_DIR}/notebook_out)
   set_tests_properties(notebook_lesson_walkthrough PROPERTIES TIMEOUT 300)
 endif()
+
+# The JSON Schemas of docs/schemas/ against problems/, the test fixtures, the
+# files lpv writes, malformed samples and the loaders (tests/docs/schema_test.py;
+# Debian's python3-jsonschema, installed for /usr/bin/python3 by .ci/install-deps).
+find_program(LPV_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(LPV_SYSTEM_PYTHON3)
+  add_test(NAME docs_schemas
+           COMMAND ${LPV_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/docs/schema_test.py
+                   $<TARGET_FILE:lpv_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs_schemas PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()

@@ -1,4 +1,4 @@
-// JSON form of a CertifyReport (the keys of `lpv certify --json`, FORMATS.md,
+// JSON form of a CertifyReport (the keys of `lpv certify --json`, docs/formats.md,
 // and the certificate part of an evidence package).
 #ifndef LPV_ANALYSIS_CERTIFY_JSON_H_
 #define LPV_ANALYSIS_CERTIFY_JSON_H_

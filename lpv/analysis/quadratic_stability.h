@@ -82,7 +82,7 @@ inline constexpr int kMaxCornerParameters = 20;
 ///    is convex in each rho_j separately and is largest at a corner. A
 ///    polynomial that depends on no parameter gives one point "constant";
 ///  - gridded A: every grid point "grid (name=value, ...)", row-major, first
-///    parameter slowest (FORMATS.md); kGridPointsOnly (see PointGuarantee).
+///    parameter slowest (docs/formats.md); kGridPointsOnly (see PointGuarantee).
 /// Throws InputError (source `source`, or "LPV model '<name>'" when empty;
 /// field "A.affine") when a polynomial A has degree >= 2 in some parameter
 /// (the message names the monomial and the parameter: a whole-set condition

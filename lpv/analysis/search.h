@@ -1,4 +1,4 @@
-// Searches over certification (§6.2, DESIGN.md "Exploring admissible
+// Searches over certification (§6.2, docs/design.md "Exploring admissible
 // scheduling rates"): the largest rate bound, the largest range scaling of a
 // parameter about its nominal value, or the largest decay rate for which
 // Certify gives `feasible`, reported as a bracket [certified, not certified].

@@ -1,6 +1,6 @@
 // Error types of the lpv library.
 //
-// Convention (DESIGN.md): bad input throws InputError whose message names the
+// Convention (docs/design.md): bad input throws InputError whose message names the
 // source (file or object), the field and the offending value; numerical
 // outcomes are statuses, never exceptions; internal invariants assert.
 #ifndef LPV_CORE_ERROR_H_

@@ -3,7 +3,7 @@
 // coinor-libipopt-dev; its KKT systems solved by a dense LDL' or MUMPS, see
 // IpoptLinearSolver).
 //
-// Formulations (solvers/ipopt/NOTES.md has what was measured and why the
+// Formulations (docs/ipopt_backend.md has what was measured and why the
 // default):
 //  - kBarrier (default): a sequence of smooth convex problems
 //    min c'z - mu sum_b log det G_b(z) - mu sum_j log(R^2 - z_j^2), each
@@ -22,7 +22,8 @@
 //    iterates are kept positive definite (an evaluation outside is refused,
 //    and Ipopt shortens its step). Exact first and second derivatives. One
 //    Ipopt solve per phase, but on all but small problems Ipopt's steps leave
-//    the cone and are cut back to ~1/256 (NOTES.md): kept for measurement.
+//    the cone and are cut back to ~1/256 (docs/ipopt_backend.md):
+//    kept for measurement.
 // Both start with a phase 1, max t s.t. G_b(z) >= t I with a box on z, that
 // is always feasible as an NLP: its optimum t* < 0 comes with multipliers that
 // form an infeasibility certificate; t* > 0 gives a strictly feasible start.
@@ -35,7 +36,7 @@
 // process-wide lock, so concurrent Solve calls from several threads are safe
 // and run one after the other.
 //
-// Process-wide effects of linking lpv (solvers/ipopt/NOTES.md): Ipopt's
+// Process-wide effects of linking lpv (docs/ipopt_backend.md): Ipopt's
 // CpuTime() and SysTime() are replaced by the monotonic wall clock and 0
 // (Ipopt 3.11 calls getrusage around every algorithm step; that was 40 % of
 // its time per iteration), so any Ipopt in the process reports elapsed time
@@ -62,7 +63,7 @@ enum class IpoptFormulation { kPivots, kBarrier };
 ///  - kAuto: kDense for KKT systems of at most kDenseKktLimit rows that are
 ///    at least 5 % dense (the barrier stages, whose Hessians are dense),
 ///    else kMumps. On the barrier stages kDense gives the same iterates to
-///    rounding and less time per iteration (solvers/ipopt/NOTES.md).
+///    rounding and less time per iteration (docs/ipopt_backend.md).
 enum class IpoptLinearSolver { kAuto, kDense, kMumps };
 /// Short name ("auto", "dense", "mumps").
 const char* IpoptLinearSolverName(IpoptLinearSolver s);
@@ -98,7 +99,7 @@ struct IpoptBackendOptions {
   /// point) has a normal at a cosine above this with that of an LMI already
   /// added: on a dense grid the most violated LMIs are neighbours with
   /// nearly the same cut. The skipped ones are checked again after the next
-  /// round. 1: the `batch` most violated. Measured (solvers/ipopt/NOTES.md):
+  /// round. 1: the `batch` most violated. Measured (docs/ipopt_backend.md):
   /// rate n = 16, N = 1000: 317 -> 66 LMIs active at the end, 745 -> 450
   /// Ipopt iterations; flat between 0.7 and 0.9. Must be in (0, 1]
   /// (InputError).
@@ -125,7 +126,7 @@ struct IpoptBackendOptions {
   /// such as the t of max t s.t. N(x) - t I >= 0) and then moves those
   /// scalars until their blocks are inside by phase 1's margin. With them
   /// in, phase 1's barrier centres lie at the box |z| ~ variable_bound and
-  /// Ipopt spends 17-18 iterations getting there (solvers/ipopt/NOTES.md).
+  /// Ipopt spends 17-18 iterations getting there (docs/ipopt_backend.md).
   bool phase1_epigraph_split = true;
   /// Barrier formulation: after an optimum of a problem with an objective f,
   /// move the point towards the last barrier path's start, raising f by at

@@ -3,7 +3,7 @@
 // A backend (solvers/<name>/) turns an LmiProblem into its own form (an NLP
 // for Ipopt, an SDP for CSDP/SDPA) and returns an LmiSolution: the solver's
 // status and raw details. A solver's status is never a verdict: verdicts come
-// from the independent checks of the analysis layer (DESIGN.md).
+// from the independent checks of the analysis layer (docs/design.md).
 #ifndef LPV_LMI_LMI_SOLVER_H_
 #define LPV_LMI_LMI_SOLVER_H_
 

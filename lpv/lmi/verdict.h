@@ -1,4 +1,4 @@
-// Solver-independent verdicts on LMI problems (DESIGN.md, "Architecture").
+// Solver-independent verdicts on LMI problems (docs/design.md, "Verdict rules").
 //
 // A solver's status is never a verdict. This module decides from the
 // numbers a solver returned, with checks that depend only on the LmiProblem:

@@ -1,8 +1,8 @@
 // Rectilinear, non-uniform N-dimensional grids.
 //
 // A grid is the Cartesian product of strictly increasing 1-D axes. Points are
-// numbered row-major over the axes, first axis slowest (FORMATS.md "grid"
-// matrices use the same order).
+// numbered row-major over the axes, first axis slowest (docs/formats.md
+// "grid" matrices use the same order).
 #ifndef LPV_MODEL_GRID_H_
 #define LPV_MODEL_GRID_H_
 

@@ -1,5 +1,5 @@
 // Matrix-valued functions of the scheduling parameters, in the forms of
-// FORMATS.md: constant, polynomial ("affine" key; monomials over the
+// docs/formats.md: constant, polynomial ("affine" key; monomials over the
 // parameters), polytopic (vertices weighted over the unit simplex, §5, §6.1)
 // and gridded (one matrix per grid point, multilinear in between, §5).
 #ifndef LPV_MODEL_PARAMETER_MATRIX_H_
@@ -39,7 +39,7 @@ class ParameterMatrix {
  public:
   enum class Form {
     kConstant,    ///< M(rho) = M0.
-    kPolynomial,  ///< M(rho) = sum_k C_k prod_j rho_j^{e_kj} (FORMATS.md "affine").
+    kPolynomial,  ///< M(rho) = sum_k C_k prod_j rho_j^{e_kj} (docs/formats.md "affine").
     kPolytopic,   ///< M(alpha) = sum_i alpha_i M_i, alpha in the unit simplex.
     kGridded,     ///< M_g at grid point g, multilinear between grid points.
   };

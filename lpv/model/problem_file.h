@@ -1,4 +1,4 @@
-// Loader of "lpv-problem/1" files (FORMATS.md): an LPV system
+// Loader of "lpv-problem/1" files (docs/formats.md): an LPV system
 //   dx/dt = A(rho) x + B(rho) w + Bu(rho) u,   z = C(rho) x + D(rho) w + Du(rho) u.
 //
 // Accepted document (a JSON object; every other top-level key is rejected

@@ -11,7 +11,7 @@
 namespace lpv {
 
 /// Outcome of one Integrator::Advance. Numerical failures are statuses, never
-/// exceptions (DESIGN.md).
+/// exceptions (docs/design.md).
 enum class IntegrationStatus {
   kSuccess = 0,          ///< x(t0 + h) was reached.
   kNotInitialized,       ///< Advance before Initialize.

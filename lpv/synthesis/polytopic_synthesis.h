@@ -1,8 +1,8 @@
 // State-feedback synthesis on a polytopic model (issue 6 item 1): A(alpha) =
 // sum_i alpha_i A_i and Bu(alpha) = sum_i alpha_i Bu_i (or a constant Bu)
 // over the unit simplex, scheduled on the weights alpha with vertex gains,
-// u = -K(alpha) x, K(alpha) = sum_i alpha_i K_i (FORMATS.md: "K per vertex
-// for a polytope"). With a constant Y and W(alpha) = sum_i alpha_i W_i,
+// u = -K(alpha) x, K(alpha) = sum_i alpha_i K_i (docs/formats.md: "K
+// per vertex for a polytope"). With a constant Y and W(alpha) = sum_i alpha_i W_i,
 // K_i = W_i Y^-1, and P = Y^-1 (quadratic stability of the scheduled loop,
 // any rate of alpha):
 //   M(alpha) = sum_ij alpha_i alpha_j N_ij < 0,

@@ -7,7 +7,7 @@
 // Everything the pivot formulation needs is a contraction of the W_k:
 //   d D_j / d z_k        = D_j W_k(j, j)
 //   d^2 D_j[k, l]        = -2 D_j sum_{i<j} W_k(i, j) W_l(i, j)
-// (derivations in NOTES.md). Internal to solvers/ipopt.
+// (derivations in docs/ipopt_backend.md). Internal to solvers/ipopt.
 #ifndef LPV_SOLVERS_IPOPT_BLOCK_FACTOR_H_
 #define LPV_SOLVERS_IPOPT_BLOCK_FACTOR_H_
 

@@ -9,7 +9,7 @@
 // 175 s). SelectDiverseCuts takes them in order of violation but skips
 // every LMI whose cut is nearly parallel to one already taken; the skipped
 // ones are checked again after the next round, where most hold (the same
-// case: 66 active, 450 iterations; solvers/ipopt/NOTES.md).
+// case: 66 active, 450 iterations; docs/ipopt_backend.md).
 //
 // The cut of LMI b at z: with v a unit eigenvector of the least eigenvalue
 // of G_b(z) = G_b0 + sum_j z_j G_bj, the linearisation of that eigenvalue

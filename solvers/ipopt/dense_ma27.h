@@ -11,7 +11,7 @@
 // The barrier stages of the LMI backend have dense Hessians and no
 // constraints, so their KKT matrix is a dense n x n symmetric matrix; MUMPS
 // spends most of its time on such matrices in per-call bookkeeping
-// (solvers/ipopt/NOTES.md). Here the matrix is assembled densely from
+// (docs/ipopt_backend.md). Here the matrix is assembled densely from
 // Ipopt's triplets. When its diagonal is positive it is first factored by
 // Cholesky (Eigen's blocked kernels, in the library's vector units: the
 // barrier stages' matrices are positive definite); when that fails or meets

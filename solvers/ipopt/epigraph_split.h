@@ -8,9 +8,8 @@
 // (max t' s.t. G_b(z) >= t' I, |z| <= box) such a scalar is a direction
 // along which the blocks grow without bound, so the barrier's centres lie
 // at the box, |z_j| ~ 1e6, and Ipopt's full Newton steps reach them by
-// doubling |z_j| per iteration (17-18 of the 34-42 iterations of rate and
-// synthesis n = 16, N = 2, measured 2026-12-20; phase 2 then starts from
-// t ~ -1e5 with a duality gap of ~1e6). SplitEpigraph finds these scalars;
+// doubling |z_j| per iteration (measured: docs/ipopt_backend.md, "Phase 1
+// without the epigraph blocks"). SplitEpigraph finds these scalars;
 // phase 1 then runs on the blocks that contain none of them, and
 // EpigraphShift moves the scalars afterwards so that their blocks are
 // inside by a given margin. An infeasibility certificate of the kept

@@ -1,6 +1,6 @@
 // The Ipopt backend of LmiSolver: phases, formulations, constraint
 // generation, status mapping and the process-wide lock (see
-// lpv/lmi/ipopt_solver.h and NOTES.md in this directory).
+// lpv/lmi/ipopt_solver.h and docs/ipopt_backend.md).
 #include "lpv/lmi/ipopt_solver.h"
 
 #include <IpIpoptApplication.hpp>
@@ -181,7 +181,7 @@ constexpr double kCenteringTolerance = 1e-6;
 /// not stall at the gradient's roundoff floor when cond(G) is large.
 /// 0.5, not 0.25: fewer Newton steps per stage with the same final gap
 /// (measured on nine benchmark cases, n = 2..12: 362 -> 323 Ipopt
-/// iterations; NOTES.md).
+/// iterations; docs/ipopt_backend.md).
 constexpr double kDecrementStop = 0.5;
 
 /// Phase 1's path starts at this mu. Measured and not adopted: starting at
@@ -982,7 +982,7 @@ LmiSolution IpoptSolver::Solve(const LmiProblem& problem, const LmiSolveOptions&
     // most advanced centred point of the last round's path at which every
     // added LMI is inside by 1e-3 of its scale (phase 1's stop) and every
     // old one, inside at every centred point, is still positive definite
-    // when recomputed from z (by 1e-9 of its scale). Measured (NOTES.md):
+    // when recomputed from z (by 1e-9 of its scale). Measured (docs/ipopt_backend.md):
     // common n = 16, N = 100: 452 -> 378 Ipopt iterations; rate n = 12,
     // N = 100: 132 -> 89; synthesis n = 12, N = 100: 179 -> 135; same
     // optima and verdicts.
@@ -1152,11 +1152,9 @@ std::unique_ptr<LmiSolver> MakeIpoptSolver(const IpoptBackendOptions& options) {
 // Ipopt 3.11 times every algorithm step unconditionally (TimedTask Start
 // and End around the linear solves, the evaluations, the line search, ...)
 // with Ipopt::CpuTime() and Ipopt::SysTime(), both getrusage(RUSAGE_SELF)
-// system calls, even when no statistics are printed. perf on
-// bench/ipopt_floor_bench (5 variables, the dense LDL', 2026-12-20): 42 % of
-// the samples in the kernel, nearly all of it getrusage; with the clocks
-// below the time per Ipopt iteration fell from 0.15 to 0.08 ms (40
-// variables: 0.17 to 0.10 ms), the same iterates.
+// system calls, even when no statistics are printed: a large part of each
+// iteration's time on small problems (measured: docs/ipopt_backend.md,
+// "Ipopt's clocks").
 //
 // libipopt.so calls both through its PLT (objdump: 159 and 149 call sites
 // to CpuTime@plt and SysTime@plt), so these definitions, exported by

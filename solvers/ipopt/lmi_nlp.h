@@ -1,6 +1,6 @@
 // The Ipopt NLP of the pivot formulation (Vanderbei & Benson) over a subset
 // of the blocks of a ReducedProblem: the pivots D_j(G_b(z)) >= 0 of every
-// block as constraints (see NOTES.md; the barrier formulation is
+// block as constraints (see docs/ipopt_backend.md; the barrier formulation is
 // stage_nlp.h). Internal to solvers/ipopt.
 #ifndef LPV_SOLVERS_IPOPT_LMI_NLP_H_
 #define LPV_SOLVERS_IPOPT_LMI_NLP_H_

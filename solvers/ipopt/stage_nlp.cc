@@ -16,7 +16,7 @@ bool StageNlp::Factor(const Ipopt::Number* x, bool new_x) {
   // Ipopt passes new_x = true for the same point more than once (its
   // gradient-based scaling evaluates the start, then iteration 0 does it
   // again): the factors and whitened data of an equal point are kept
-  // (rate n = 12, N = 10: 0.91 -> 0.87 s, NOTES.md).
+  // (rate n = 12, N = 10: 0.91 -> 0.87 s, docs/ipopt_backend.md).
   if (factored_ && (!new_x || std::equal(x, x + s_.n, x_.data()))) return factor_ok_;
   factored_ = true;
   factor_ok_ = false;

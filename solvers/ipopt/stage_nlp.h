@@ -7,7 +7,7 @@
 // Q_s). svec (lpv/lmi/svec.h) stacks the lower triangle column by column with
 // the off-diagonal entries times sqrt(2), so that svec(A)'svec(B) = <A, B>: the
 // Hessian's rank updates and the stage's QR work on m (m + 1) / 2 rows per
-// block instead of m^2 (measured: see NOTES.md). The
+// block instead of m^2 (measured: see docs/ipopt_backend.md). The
 // cost already carries 1/mu, so the Hessian is I at w = 0 and the gradient
 // is of the size of the Newton decrement. All derivatives are exact and
 // computed with dense level-3 kernels: for a block with Cholesky factor L,

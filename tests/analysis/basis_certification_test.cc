@@ -6,7 +6,7 @@
 // is rational in q, so a basis containing 1/q fits it where polynomials do
 // not: with three terms each, basis:1/q,q certifies the rate 25 and poly:2
 // is proven infeasible at the samples (measured: poly:2 certifies up to
-// 20.9, basis:1/q,q up to 28.75; README).
+// 20.9, basis:1/q,q up to 28.75; docs/catalog.md).
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 

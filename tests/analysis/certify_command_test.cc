@@ -1,5 +1,5 @@
 // Runs the built `lpv certify` (tests/support/cli_runner.h): the JSON keys
-// FORMATS.md requires with verdicts that match the library call, the
+// docs/formats.md requires with verdicts that match the library call, the
 // report for people, the second backend, and exit status 2 for every bad
 // usage or input.
 #include <gmock/gmock.h>

@@ -2,7 +2,7 @@
 // file it writes for the example problems (header, and byte-equality with the
 // in-process export of the same built LMI), the Debian `csdp` binary's
 // optimum of that file against the in-process CSDP solve, the summary line,
-// and the exit statuses of FORMATS.md (2 for usage errors and bad input).
+// and the exit statuses of docs/cli.md (2 for usage errors and bad input).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

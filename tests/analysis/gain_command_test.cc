@@ -1,4 +1,4 @@
-// Runs the built `lpv gain`: the FORMATS.md keys "verdict" and "gamma",
+// Runs the built `lpv gain`: the docs/formats.md keys "verdict" and "gamma",
 // agreement with the library call, and exit status 2 for bad usage/input.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Runs the built `lpv search`: the JSON keys of FORMATS.md ("max",
+// Runs the built `lpv search`: the JSON keys of docs/formats.md ("max",
 // "bracket", "evaluations") agree with the history, and bad usage exits 2.
 #include <gtest/gtest.h>
 

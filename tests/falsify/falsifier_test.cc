@@ -73,7 +73,7 @@ void ExpectAdmissible(const FalsifyReport& r) {
 
 TEST(FalsifierTest, CertifiedLoopsAreNotFalsifiedAtTheirCertifiedRates) {
   // problems/inverse_mass_oscillator.json: basis:1/q,q certifies |q'| <=
-  // 28.75 (basis_certification_test, README); spring.json is certified at
+  // 28.75 (basis_certification_test, docs/catalog.md); spring.json is certified at
   // its rate 0.5 with an affine P. The lesson's table is certified at any
   // rate with a constant P (lesson_certification_test).
   const LpvProblem oscillator = LoadProblemFile(testing_support::ProblemPath("inverse_mass_oscillator.json"));

@@ -1,4 +1,4 @@
-// Tests of `lpv falsify` (lpv/cli/falsify_command.cc): the FORMATS.md keys
+// Tests of `lpv falsify` (lpv/cli/falsify_command.cc): the docs/formats.md keys
 // (found, growth_rate, trajectory), the CSV, and bad usage with status 2.
 #include <gtest/gtest.h>
 

@@ -47,7 +47,7 @@ TEST(RateBracketsTest, CertifiedRatesLieBelowTheFalsifiedRate) {
     ASSERT_TRUE(s.has_certified) << s.summary;
     EXPECT_LT(s.certified, r.falsified) << s.summary;
   }
-  // Measured (README): affine 1.21, basis:1/k,k 2.00; falsified near 2.7.
+  // Measured (docs/guide.md, "Falsification"): affine 1.21, basis:1/k,k 2.00; falsified near 2.7.
   EXPECT_GT(r.certified[1].certified, r.certified[0].certified);
   EXPECT_TRUE(r.falsified_report.found);
   EXPECT_GT(r.falsified_report.growth_rate, 0.0);

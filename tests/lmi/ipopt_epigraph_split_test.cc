@@ -197,8 +197,8 @@ TEST(EpigraphSplitTest, SolverAgreesWithAndWithoutTheSplit) {
       EXPECT_GT(testing::MinLmiEigenvalue(mp->problem, with.x), -1e-7);
     }
   }
-  // Measured 222 against 188 (2026-12-20): the split must not cost
-  // iterations over these six.
+  // The split must not cost iterations over these six (measured:
+  // docs/ipopt_backend.md, "Figures the code comments point to").
   EXPECT_LT(with_iterations, without_iterations);
   std::cout << "[epigraph split] six margin problems: " << without_iterations
             << " Ipopt iterations without the split, " << with_iterations << " with\n";

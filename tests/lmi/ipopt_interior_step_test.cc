@@ -88,11 +88,9 @@ TEST(InteriorStepTest, StepThatLowersTheLeastSlackIsRefused) {
 // [W', Y]] >= 0 and the bounds on Y carry no t): every optimum with t* > 0
 // must pass the independent check at t = t*/2, which gives room only to
 // the LMIs with t. Eight instances, seeds 7919 s for s = 5..8 (of twenty,
-// s = 1..10, these hold both failures; the ASan build took 139 s for the
-// twenty). Without the step two of them failed
-// it (2026-12-21: n = 4, N = 100, seed 47514 and n = 8, N = 10, seed 55433;
-// the table's n = 4, N = 100, seed 4100 had the effort LMI at rho = -1
-// inside by 9.6e-13 against an allowance of 2.1e-12). Whether a point
+// s = 1..10, these hold both failures). Without the step two of them
+// failed it (n = 4, N = 100, s = 6 and n = 8, N = 10, s = 7; measured:
+// docs/ipopt_backend.md, "Figures the code comments point to"). Whether a point
 // without the step fails depends on the last digits of the path (BLAS,
 // compiler), so that count is printed, not asserted; the assertion is that
 // every point with the step passes. The two solves are the same up to the

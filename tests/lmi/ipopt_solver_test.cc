@@ -260,11 +260,8 @@ TEST(IpoptSolverTest, ConstraintGenerationMatchesOneShot) {
 // path: the same optimum (CSDP's, to 1e-6 relative: the solve tolerance is
 // 1e-8, CSDP's own primal-dual gap ~1e-7) in fewer Ipopt iterations than
 // phase 1 and phase 2 from scratch (measured 228 against 272 at n = 12; here
-// the case needs at least two rounds). The instance: seed 6 took 117 Ipopt
-// iterations against 191 from scratch (2026-12-20). Seed 8100, used until
-// phase 1 left out the epigraph blocks (which made phase 1 from scratch
-// cheap), then took 166 against 152: of 18 instances tried (n = 8, 10, 12)
-// it was the only one where the reuse did not pay.
+// the case needs at least two rounds). The instance, seed 6, and why not
+// seed 8100: docs/ipopt_backend.md, "Figures the code comments point to".
 TEST(IpoptSolverTest, LaterRoundsStartOnThePreviousPath) {
   const auto mp =
       MakeMarginProblem(RandomPolytope(8, 100, 0.5, 0.3, 6), 100.0, LmiRole::kSampled);

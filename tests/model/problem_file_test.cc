@@ -1,4 +1,4 @@
-// Tests of the lpv-problem/1 loader: every malformed-file rule of FORMATS.md
+// Tests of the lpv-problem/1 loader: every malformed-file rule of docs/formats.md
 // (and of problem_file.h) is rejected with a message naming the field path
 // and the value; well-formed files load with the documented defaults.
 #include "lpv/model/problem_file.h"
@@ -20,7 +20,7 @@ using ::testing::HasSubstr;
 
 constexpr const char* kSource = "test.json";
 
-// The FORMATS.md example (compacted).
+// The docs/formats.md example (compacted).
 const std::string kSpring = R"({
   "format": "lpv-problem/1",
   "name": "spring",

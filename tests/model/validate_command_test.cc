@@ -1,5 +1,5 @@
 // Runs the built `lpv validate` on good and bad problem files and checks the
-// exit status (FORMATS.md: 0 when the command ran, 2 for bad input or usage)
+// exit status (docs/cli.md: 0 when the command ran, 2 for bad input or usage)
 // and the output streams.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

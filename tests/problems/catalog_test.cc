@@ -126,7 +126,7 @@ TEST(CatalogTest, LpvtoolsRateBoundedGainWithBasisFunctions) {
     basis.lyapunov = LyapunovClass::Parse("basis:p,p^2,1/p,sqrt(p)");
     basis.max_rounds = 1;
     // Only the grid-point optimum is compared; the interpolated loop's
-    // whole-set check with this P does not close (README) and is skipped.
+    // whole-set check with this P does not close (docs/catalog.md) and is skipped.
     basis.whole_set.max_cells = 1;
     const L2GainReport b = L2GainModel(e.problem.model, *solver, basis);
     ASSERT_TRUE(std::isfinite(b.gamma_lmi)) << solver->name() << ": " << b.summary;

@@ -1,4 +1,4 @@
-// The real-time paths allocate nothing (DESIGN.md; lpv rule): after a
+// The real-time paths allocate nothing (docs/design.md; lpv rule): after a
 // warm-up, many calls of each real-time function make 0 calls to the C
 // allocator (malloc, calloc, realloc, aligned variants; operator new goes
 // through malloc), counted process-wide by tests/support/malloc_counter.

@@ -1,5 +1,6 @@
-// End-to-end tests of `lpv simulate lesson` (FORMATS.md, "The lesson's
-// example as a built-in"): runs the built program and checks its output.
+// End-to-end tests of `lpv simulate lesson` (docs/cli.md, docs/formats.md;
+// the figures: docs/guide.md, "The lesson's example"): runs the built
+// program and checks its output.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>

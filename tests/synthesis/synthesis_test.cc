@@ -493,7 +493,7 @@ TEST(SynthesisTest, LessonEndToEnd) {
   EXPECT_TRUE(j["dense_check"]["passed"].get<bool>());
   // The lesson's table has no affine certificate of decay 1.5 /s (its
   // largest certified decay with an affine P is about 1.03 /s), and its
-  // CVODE run is the one README and lesson_scenario_test reproduce
+  // CVODE run is the one docs/guide.md and lesson_scenario_test reproduce
   // (0.069618195426; 1e-9: the same program, deterministic).
   EXPECT_NE(j["lesson"]["verdict"], "feasible");
   EXPECT_NEAR(j["lesson"]["rms_error"].get<double>(), 0.069618195426, 1e-9);
