@@ -22,10 +22,12 @@
 #include "lpv/sim/rk4_integrator.h"
 #include "problems/lesson/lesson_campaign.h"
 #include "problems/lesson/lesson_design.h"
+#include "problems/lesson/lesson_registration.h"
 
 namespace {
 
 const lpv::Campaign& MonteCarlo() {
+  lpv::lesson::RegisterLesson();  // the scenario "lesson" (campaign_plant.h)
   static const lpv::Campaign campaign = lpv::ParseCampaign(R"({
     "format": "lpv-campaign/1", "name": "bench", "dt": 0.002, "duration": 40, "seed": 5,
     "monte_carlo": {"runs": 8, "uncertainty": {"a": [0.8, 1.2], "b": [0.8, 1.2], "g": [0.85, 1.15]},

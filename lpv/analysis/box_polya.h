@@ -32,7 +32,8 @@
 #include <string>
 #include <vector>
 
-#include "lpv/analysis/certify.h"
+#include "lpv/analysis/certify_options.h"
+#include "lpv/analysis/certify_report.h"
 #include "lpv/analysis/lyapunov_basis.h"
 #include "lpv/model/lpv_model.h"
 #include "lpv/model/parameter_matrix.h"

@@ -17,7 +17,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "lpv/analysis/certify.h"
+#include "lpv/analysis/certify_options.h"
+#include "lpv/analysis/certify_report.h"
 #include "lpv/analysis/problem_scaling.h"
 #include "lpv/model/lpv_model.h"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "lpv/analysis/certify.h"
+#include "lpv/analysis/certify_report.h"
 #include "lpv/core/error.h"
 
 namespace lpv {

@@ -27,7 +27,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "lpv/analysis/certify.h"
+#include "lpv/analysis/certify_options.h"
+#include "lpv/analysis/certify_report.h"
 #include "lpv/model/lpv_model.h"
 
 namespace lpv {

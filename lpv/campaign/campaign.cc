@@ -13,7 +13,7 @@
 #include "lpv/core/input_file.h"
 #include "lpv/model/problem_file.h"
 #include "lpv/schedule/table_model_check.h"
-#include "problems/lesson/lesson_design.h"
+#include "lpv/campaign/campaign_plant.h"
 
 namespace lpv {
 
@@ -56,18 +56,18 @@ struct Signals {
   TimeSignal reference, disturbance;
 };
 
-// Schedule and reference of a run: the lesson's defaults, or for a model one
+// Schedule and reference of a run: a registered plant's defaults, or for a model one
 // signal per parameter (nominal when not named) and a zero reference.
 Signals ParseSignals(const Json& object, const Campaign& c, const std::string& source, const std::string& field,
                      std::uint64_t seed) {
   Signals s;
-  if (c.scenario == "lesson") {
+  if (const RegisteredCampaignPlant* plant = FindCampaignPlant(c.scenario)) {
     s.schedule.push_back(object.contains("schedule")
                              ? TimeSignal::Parse(object.at("schedule"), source, field + ".schedule", seed)
-                             : TimeSignal::Parse(Json{{"type", "lesson_schedule"}}, source, field, seed));
+                             : TimeSignal::Parse(Json{{"type", plant->default_schedule}}, source, field, seed));
     s.reference = object.contains("reference")
                       ? TimeSignal::Parse(object.at("reference"), source, field + ".reference", seed + 1)
-                      : TimeSignal::Parse(Json{{"type", "lesson_reference"}}, source, field, seed);
+                      : TimeSignal::Parse(Json{{"type", plant->default_reference}}, source, field, seed);
   } else {
     const ParameterSet& ps = PlantParameters(c);
     for (std::size_t i = 0; i < ps.size(); ++i) s.schedule.push_back(TimeSignal::Constant(ps[i].nominal()));
@@ -225,7 +225,7 @@ CampaignFault::Kind FaultKind(const std::string& kind, const std::string& source
 const ParameterSet& PlantParameters(const Campaign& campaign) {
   if (campaign.model != nullptr) return campaign.model->parameters();
   if (campaign.nonlinear != nullptr) return campaign.nonlinear->parameters;
-  throw std::logic_error("PlantParameters: a lesson campaign has no plant file");
+  throw std::logic_error("PlantParameters: a campaign of a registered plant has no plant file");
 }
 
 const std::vector<std::string>& CampaignMetricNames() {
@@ -258,18 +258,23 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
   c.name = doc.at("name").get<std::string>();
   if (doc.contains("scenario") && !doc.at("scenario").is_string()) ThrowInputError(source, "scenario", "must be a string");
   c.scenario = doc.value("scenario", "lesson");
-  if (c.scenario != "lesson" && c.scenario != "model") {
-    ThrowInputError(source, "scenario", "must be \"lesson\" (the built-in loop) or \"model\" (a model file and a gain table)",
+  // A registered plant (campaign_plant.h), or "model": a model file and a gain table.
+  const RegisteredCampaignPlant* plant = c.scenario == "model" ? nullptr : FindCampaignPlant(c.scenario);
+  if (c.scenario != "model" && plant == nullptr) {
+    std::string known;
+    for (const std::string& name : CampaignPlantNames()) known += "\"" + name + "\", ";
+    ThrowInputError(source, "scenario",
+                    "must be " + known + "a plant registered in this program, or \"model\" (a model file and a gain table)",
                     c.scenario);
   }
-  const bool lesson = c.scenario == "lesson";
-  double control_limit = 8.0;  // the lesson's actuator
-  if (lesson) {
+  const bool registered = plant != nullptr;
+  double control_limit = registered ? plant->control_limit : std::numeric_limits<double>::infinity();
+  if (registered) {
     for (const char* key : {"model", "table", "tracked_state", "control_limit", "conditioner"}) {
       if (doc.contains(key)) ThrowInputError(source, key, "is for scenario \"model\" only");
     }
   } else {
-    if (doc.contains("nodes")) ThrowInputError(source, "nodes", "is for scenario \"lesson\" only (the table is given)");
+    if (doc.contains("nodes")) ThrowInputError(source, "nodes", "is for a registered plant's scenario only (a model scenario gives its table)");
     ParseModelScenario(doc, source, base_dir, &c);
     control_limit = std::numeric_limits<double>::infinity();
     if (doc.contains("control_limit")) {
@@ -277,12 +282,12 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
       if (!(control_limit > 0.0)) ThrowInputError(source, "control_limit", "must be > 0");
     }
   }
-  const std::size_t n_states = lesson ? 2 : c.table->states().size();
-  if (lesson) c.nodes = lesson::DefaultLessonNodes();
+  const std::size_t n_states = registered ? plant->states : c.table->states().size();
+  if (registered) c.nodes = plant->default_nodes;
   if (doc.contains("nodes")) {
     c.nodes.clear();
     for (std::size_t k = 0; k < doc.at("nodes").size(); ++k) c.nodes.push_back(Finite(doc.at("nodes")[k], source, "nodes"));
-    lesson::ValidateLessonNodes(c.nodes, source + ": nodes");
+    plant->validate_nodes(c.nodes, source + ": nodes");
   }
   if (doc.contains("dt")) c.dt = Finite(doc.at("dt"), source, "dt");
   if (doc.contains("duration")) c.duration = Finite(doc.at("duration"), source, "duration");
@@ -343,12 +348,17 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
     if (c.nonlinear != nullptr) constants.assign(c.nonlinear->constant_names.size(), {1.0, 1.0});
     if (mc.contains("uncertainty")) {
       const Json& u = mc.at("uncertainty");
-      if (lesson) {
-        AllowKeys(u, {"a", "b", "g"}, source, "monte_carlo.uncertainty");
-        if (u.contains("a")) ua = Range(u.at("a"), source, "monte_carlo.uncertainty.a");
-        if (u.contains("b")) ub = Range(u.at("b"), source, "monte_carlo.uncertainty.b");
-        if (u.contains("g")) ug = Range(u.at("g"), source, "monte_carlo.uncertainty.g");
-        if (ug.first <= 0.0) ThrowInputError(source, "monte_carlo.uncertainty.g", "factors must be > 0 (the input must keep its sign)");
+      if (registered) {
+        const std::vector<std::string>& keys = plant->uncertainty_factors;
+        AllowKeys(u, std::set<std::string>(keys.begin(), keys.end()), source, "monte_carlo.uncertainty");
+        std::pair<double, double>* factors[3] = {&ua, &ub, &ug};
+        for (std::size_t i = 0; i < keys.size(); ++i) {
+          const std::string field = "monte_carlo.uncertainty." + keys[i];
+          if (u.contains(keys[i])) *factors[i] = Range(u.at(keys[i]), source, field);
+          if (plant->last_factor_is_input_gain && i + 1 == keys.size() && factors[i]->first <= 0.0) {
+            ThrowInputError(source, field, "factors must be > 0 (the input must keep its sign)");
+          }
+        }
       } else if (c.nonlinear != nullptr) {
         const std::vector<std::string>& names = c.nonlinear->constant_names;
         AllowKeys(u, std::set<std::string>(names.begin(), names.end()), source, "monte_carlo.uncertainty");
@@ -382,11 +392,11 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
       run.disturbance = s.disturbance;
       std::mt19937_64 rng(seed ^ 0xA5A5A5A5ULL);
       // The same draws in the same order for both scenarios: a model's
-      // factors on A and Bu take the places of the lesson's a and g.
+      // factors on A and Bu take the places of a registered plant's first and last.
       run.scale_a = Draw(rng, ua);
       run.scale_b = Draw(rng, ub);
       run.scale_g = Draw(rng, ug);
-      if (!lesson) {
+      if (!registered) {
         run.scale_A = run.scale_a;
         run.scale_Bu = run.scale_g;
         run.scale_a = run.scale_b = run.scale_g = 1.0;

@@ -6,12 +6,11 @@
 #include <mutex>
 #include <thread>
 
+#include "lpv/campaign/campaign_plant.h"
 #include "lpv/campaign/model_campaign.h"
 #include "lpv/core/error.h"
 #include "lpv/sim/cvode_factory.h"
 #include "lpv/sim/rk4_integrator.h"
-#include "problems/lesson/lesson_campaign.h"
-#include "problems/lesson/lesson_design.h"
 
 namespace lpv {
 
@@ -26,9 +25,13 @@ std::vector<CampaignResult> RunCampaign(const Campaign& campaign, const Campaign
   for (const CampaignRun& run : campaign.runs) {
     if (run.index % options.shards == options.shard) mine.push_back(&run);
   }
-  const bool lesson = campaign.scenario == "lesson";
-  const auto table = lesson ? std::make_shared<const GainTable>(lesson::MakeLessonGainTable(campaign.nodes))
-                            : campaign.table;
+  // A registered plant designs its table once per campaign; a model
+  // campaign brings its own.
+  const RegisteredCampaignPlant* plant = campaign.scenario == "model" ? nullptr : FindCampaignPlant(campaign.scenario);
+  if (campaign.scenario != "model" && plant == nullptr) {
+    ThrowInputError("campaign", "scenario", "is not a plant registered in this program", campaign.scenario);
+  }
+  const std::shared_ptr<const GainTable> table = plant != nullptr ? plant->make_table(campaign.nodes) : campaign.table;
   std::vector<CampaignResult> results(mine.size());
   std::atomic<std::size_t> next{0};
   std::mutex error_mutex, progress_mutex;
@@ -46,8 +49,8 @@ std::vector<CampaignResult> RunCampaign(const Campaign& campaign, const Campaign
         integrator = MakeCvodeIntegrator(o);
       }
       for (std::size_t k = next++; k < mine.size(); k = next++) {
-        results[k] = lesson ? lesson::RunLessonCampaign(campaign, *mine[k], table, *integrator)
-                            : RunModelCampaign(campaign, *mine[k], *integrator);
+        results[k] = plant != nullptr ? plant->run(campaign, *mine[k], table, *integrator)
+                                      : RunModelCampaign(campaign, *mine[k], *integrator);
         if (options.progress) {
           const std::lock_guard<std::mutex> lock(progress_mutex);
           ++done;

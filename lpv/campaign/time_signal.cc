@@ -3,17 +3,47 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <stdexcept>
 #include <optional>
 #include <random>
 
 #include "lpv/campaign/campaign.h"
 #include "lpv/core/error.h"
-#include "problems/lesson/lesson_axis.h"
 
 namespace lpv {
 
 namespace {
+
+struct RegisteredSignal {
+  std::function<double(double)> f;
+  std::vector<double> events;
+};
+
+std::map<std::string, RegisteredSignal>& SignalRegistry() {
+  static std::map<std::string, RegisteredSignal> registry;
+  return registry;
+}
+
+std::mutex& SignalMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+const RegisteredSignal* FindRegisteredSignal(const std::string& name) {
+  const std::lock_guard<std::mutex> lock(SignalMutex());
+  const auto it = SignalRegistry().find(name);
+  return it == SignalRegistry().end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> RegisteredSignalNames() {
+  const std::lock_guard<std::mutex> lock(SignalMutex());
+  std::vector<std::string> names;
+  for (const auto& entry : SignalRegistry()) names.push_back(entry.first);
+  return names;
+}
 
 double Number(const nlohmann::json& spec, const char* key, const std::string& source, const std::string& field,
               std::optional<double> fallback = std::nullopt) {
@@ -44,6 +74,15 @@ TimeSignal TimeSignal::Constant(double value) {
   TimeSignal s;
   s.f_ = [value](double) { return value; };
   return s;
+}
+
+void RegisterTimeSignal(const std::string& name, std::function<double(double)> f, std::vector<double> events) {
+  for (const char* builtin : {"constant", "step", "ramp", "reversal", "sine", "noisy", "sum"}) {
+    if (name == builtin) throw std::invalid_argument("RegisterTimeSignal: '" + name + "' is a built-in signal type");
+  }
+  if (name.empty() || !f) throw std::invalid_argument("RegisterTimeSignal: a signal needs a name and a function");
+  const std::lock_guard<std::mutex> lock(SignalMutex());
+  SignalRegistry()[name] = RegisteredSignal{std::move(f), std::move(events)};
 }
 
 TimeSignal TimeSignal::Parse(const nlohmann::json& spec, const std::string& source, const std::string& field,
@@ -131,13 +170,9 @@ TimeSignal TimeSignal::Parse(const nlohmann::json& spec, const std::string& sour
     s.f_ = [t, v](double x) { return Interpolate(t, v, x); };
     return s;
   }
-  if (type == "lesson_schedule") {
-    s.f_ = [](double t) { return lesson::LessonRawSchedule(t); };
-    return s;
-  }
-  if (type == "lesson_reference") {
-    s.f_ = [](double t) { return lesson::LessonReference(t); };
-    s.events_ = {8.0};  // its step
+  if (const RegisteredSignal* registered = FindRegisteredSignal(type)) {
+    s.f_ = registered->f;
+    s.events_ = registered->events;
     return s;
   }
   if (type == "sum") {
@@ -157,9 +192,9 @@ TimeSignal TimeSignal::Parse(const nlohmann::json& spec, const std::string& sour
     };
     return s;
   }
-  ThrowInputError(source, field + ".type",
-                  "unknown signal type (constant, step, ramp, reversal, sine, noisy, lesson_schedule, lesson_reference, sum)",
-                  type);
+  std::string known = "constant, step, ramp, reversal, sine, noisy, sum";
+  for (const std::string& name : RegisteredSignalNames()) known += ", " + name;
+  ThrowInputError(source, field + ".type", "unknown signal type (" + known + ")", type);
 }
 
 }  // namespace lpv

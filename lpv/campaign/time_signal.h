@@ -13,7 +13,9 @@
 //        a random piecewise-linear path inside [c - A, c + A] moving at
 //        exactly nu (the maximum admissible rate) towards uniformly drawn
 //        targets, T s between targets on average; deterministic for its seed
-//   {"type": "lesson_schedule"} / {"type": "lesson_reference"}   the lesson's (§10)
+//   {"type": NAME}                        a signal registered under NAME by the
+//        program (RegisterTimeSignal; the lesson's "lesson_schedule" and
+//        "lesson_reference", §10, by lpv::lesson::RegisterLesson)
 //   {"type": "sum", "terms": [signal, ...]}
 // Events() lists the times where the signal changes abruptly or starts to
 // move (step times, ramp starts and ends), from which campaigns measure
@@ -28,6 +30,12 @@
 #include <vector>
 
 namespace lpv {
+
+/// Registers a named signal f(t) [its units; t in s] with the times where
+/// it changes abruptly, for {"type": name} (replacing one of that name).
+/// Throws std::invalid_argument for a built-in type's name or an empty one.
+/// Register before parsing (campaign_plant.h: thread safety).
+void RegisterTimeSignal(const std::string& name, std::function<double(double)> f, std::vector<double> events = {});
 
 class TimeSignal {
  public:

@@ -11,6 +11,7 @@
 #include "lpv/cli/commands.h"
 #include "lpv/core/build_info.h"
 #include "lpv/core/error.h"
+#include "problems/lesson/lesson_registration.h"
 
 namespace {
 
@@ -27,6 +28,8 @@ bool AsksForHelp(const lpv::cli::Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The lesson's loop is a plant like any other: registered, not built in.
+  lpv::lesson::RegisterLesson();
   if (argc < 2) {
     PrintUsage(std::cerr);
     return 2;

@@ -15,6 +15,7 @@
 //  - A class without a Lyapunov function is proven infeasible at samples.
 //  - Models and classes the conditions do not take are refused.
 #include "lpv/analysis/box_polya.h"
+#include "lpv/analysis/certify.h"
 
 #include <gtest/gtest.h>
 

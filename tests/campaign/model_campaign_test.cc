@@ -422,7 +422,7 @@ TEST(ModelCampaignTest, MalformedModelCampaignsNameTheField) {
   expect(d, "tracked_state");
   d = ScalarCampaign();
   d["nodes"] = {0, 1};
-  expect(d, "nodes: is for scenario \"lesson\" only");
+  expect(d, "nodes: is for a registered plant's scenario only");
   d = ScalarCampaign();
   d["monte_carlo"]["uncertainty"] = {{"a", 2}};
   expect(d, "monte_carlo.uncertainty.a: unknown key");

@@ -1,0 +1,13 @@
+// Every test program registers the example plants before main(), as the
+// `lpv` program does at its start (problems/lesson/lesson_registration.h):
+// tests load lesson campaigns through the library.
+#include "problems/lesson/lesson_registration.h"
+
+namespace {
+
+const bool kRegistered = [] {
+  lpv::lesson::RegisterLesson();
+  return true;
+}();
+
+}  // namespace
