@@ -62,7 +62,7 @@ endif()
 # Install: library, public headers, the CLI, and an exported package config so
 # that consumers write find_package(lpv) and link lpv::lpv.
 # ---------------------------------------------------------------------------
-install(TARGETS lpv lpv_warnings EXPORT lpvTargets
+install(TARGETS lpv EXPORT lpvTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}

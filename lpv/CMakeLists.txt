@@ -1,22 +1,67 @@
-# The lpv library: every .cc under lpv/ (except the CLI), the solver adapters
-# under solvers/, and the built-in problems under problems/. Sources are found
-# by glob per module so that a new file in a module needs no edit here.
-file(GLOB LPV_MODULE_SOURCES CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/lpv/core/*.cc
-     ${PROJECT_SOURCE_DIR}/lpv/model/*.cc
-     ${PROJECT_SOURCE_DIR}/lpv/schedule/*.cc
-     ${PROJECT_SOURCE_DIR}/lpv/sim/*.cc
-     ${PROJECT_SOURCE_DIR}/lpv/lmi/*.cc
-     ${PROJECT_SOURCE_DIR}/lpv/analysis/*.cc
-     ${PROJECT_SOURCE_DIR}/lpv/falsify/*.cc
-     ${PROJECT_SOURCE_DIR}/lpv/campaign/*.cc
-     ${PROJECT_SOURCE_DIR}/lpv/synthesis/*.cc
-     ${PROJECT_SOURCE_DIR}/solvers/csdp/*.cc
-     ${PROJECT_SOURCE_DIR}/solvers/cvode/*.cc
-     ${PROJECT_SOURCE_DIR}/solvers/ipopt/*.cc
-     ${PROJECT_SOURCE_DIR}/problems/*/*.cc)
+# The lpv library, built in layers (docs/design.md, "Layers"). Each layer is
+# an object library compiled with an include path that holds only its own
+# headers and those of the layers it is declared to use: its directory is
+# reached through a link under ${LPV_LAYER_INCLUDE}/<layer>/, never through
+# the source root, so an #include that climbs back up a layer does not
+# compile. liblpv (lpv::lpv, the one installed target) is made of all the
+# layers' objects. Sources are found by glob per layer, so that a new file
+# needs no edit here.
+set(LPV_LAYER_INCLUDE ${PROJECT_BINARY_DIR}/layer_include)
 
-add_library(lpv ${LPV_MODULE_SOURCES})
+# Usage requirements every layer compiles with (not installed: the umbrella
+# states its own below).
+add_library(lpv_layer_base INTERFACE)
+target_compile_features(lpv_layer_base INTERFACE cxx_std_17)
+target_link_libraries(lpv_layer_base INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_definitions(lpv_layer_base INTERFACE EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
+
+# lpv_layer(NAME DIR [USES layer...] [LIBS target...]): the layer lpv_<NAME>
+# of the sources in DIR (relative to the source root; its subdirectories are
+# its own, e.g. lpv/core/internal), which may include the headers of the
+# layers in USES (and, transitively, what they use) and compiles against
+# LIBS (third-party headers; linking is the umbrella's).
+set(LPV_LAYERS "")
+function(lpv_layer name)
+  cmake_parse_arguments(L "" "DIR" "USES;LIBS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${L_DIR}/*.cc)
+  set(root ${LPV_LAYER_INCLUDE}/${name})
+  get_filename_component(parent ${root}/${L_DIR} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  if(NOT EXISTS ${root}/${L_DIR})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${L_DIR} ${root}/${L_DIR} SYMBOLIC)
+  endif()
+  add_library(lpv_${name} OBJECT ${sources})
+  target_include_directories(lpv_${name} PUBLIC $<BUILD_INTERFACE:${root}>)
+  set(uses "")
+  foreach(u ${L_USES})
+    list(APPEND uses lpv_${u})
+  endforeach()
+  target_link_libraries(lpv_${name} PUBLIC lpv_layer_base ${uses} PRIVATE lpv_warnings ${L_LIBS})
+  set(LPV_LAYERS ${LPV_LAYERS} lpv_${name} PARENT_SCOPE)
+endfunction()
+
+lpv_layer(core      DIR lpv/core)
+lpv_layer(model     DIR lpv/model     USES core)
+lpv_layer(lmi       DIR lpv/lmi       USES core)
+lpv_layer(schedule  DIR lpv/schedule  USES model)
+lpv_layer(sim       DIR lpv/sim       USES schedule)
+lpv_layer(analysis  DIR lpv/analysis  USES lmi schedule)
+lpv_layer(falsify   DIR lpv/falsify   USES analysis sim)
+lpv_layer(campaign  DIR lpv/campaign  USES falsify)
+lpv_layer(synthesis DIR lpv/synthesis USES falsify)
+# Backends: they implement the factories lpv/lmi and lpv/sim declare.
+lpv_layer(ipopt     DIR solvers/ipopt USES lmi LIBS PkgConfig::IPOPT)
+lpv_layer(csdp      DIR solvers/csdp  USES lmi)
+lpv_layer(cvode     DIR solvers/cvode USES sim
+          LIBS SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+# The lesson's example: a registered plant over the library (above it).
+lpv_layer(lesson    DIR problems/lesson USES campaign synthesis)
+
+set(LPV_LAYER_OBJECTS "")
+foreach(layer ${LPV_LAYERS})
+  list(APPEND LPV_LAYER_OBJECTS $<TARGET_OBJECTS:${layer}>)
+endforeach()
+add_library(lpv ${LPV_LAYER_OBJECTS})
 add_library(lpv::lpv ALIAS lpv)
 set_target_properties(lpv PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(lpv PUBLIC
@@ -26,13 +71,16 @@ target_include_directories(lpv PUBLIC
 target_compile_features(lpv PUBLIC cxx_std_17)
 target_link_libraries(lpv
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE lpv_warnings Boost::headers
-          SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
           PkgConfig::IPOPT Threads::Threads)
-target_compile_definitions(lpv PRIVATE LPV_VERSION_STRING="${PROJECT_VERSION}"
-                                       LPV_IPOPT_VERSION="${IPOPT_VERSION}"
-                                       LPV_INSTRUCTION_SET="${LPV_ARCH_RESOLVED}"
-                                       $<$<BOOL:${LPV_ARCH_CHECK_V3}>:LPV_REQUIRE_X86_64_V3>)
+# The versions and the instruction set, for lpv/core/build_info.cc and the
+# evidence packages (lpv/analysis/evidence.cc).
+foreach(layer lpv_core lpv_analysis)
+  target_compile_definitions(${layer} PRIVATE LPV_VERSION_STRING="${PROJECT_VERSION}"
+                                              LPV_IPOPT_VERSION="${IPOPT_VERSION}"
+                                              LPV_INSTRUCTION_SET="${LPV_ARCH_RESOLVED}"
+                                              $<$<BOOL:${LPV_ARCH_CHECK_V3}>:LPV_REQUIRE_X86_64_V3>)
+endforeach()
 # The same Eigen allocation and alignment in liblpv and in every program that
 # uses it, whatever instruction set either is compiled for (cmake/lpv_arch.cmake).
 target_compile_definitions(lpv PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
@@ -58,7 +106,7 @@ find_package(LAPACK REQUIRED)
 if(NOT CSDP_INCLUDE_DIR OR NOT CSDP_LIBRARY)
   message(FATAL_ERROR "CSDP (libsdp-dev) not found: headers ${CSDP_INCLUDE_DIR}, library ${CSDP_LIBRARY}")
 endif()
-target_include_directories(lpv SYSTEM PRIVATE ${CSDP_INCLUDE_DIR})
+target_include_directories(lpv_csdp SYSTEM PRIVATE ${CSDP_INCLUDE_DIR})
 target_link_libraries(lpv PRIVATE ${CSDP_LIBRARY} ${LAPACK_LIBRARIES} ${CMAKE_DL_LIBS} m)
 # CSDP's headers carry no version: take the Debian package's, for the
 # evidence packages (only evidence.cc needs it, so only it is recompiled when

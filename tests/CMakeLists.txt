@@ -59,6 +59,11 @@ if(LPV_QEMU_X86_64 AND NOT LPV_SANITIZE AND NOT LPV_ARCH_RESOLVED STREQUAL "nati
                        SKIP_REGULAR_EXPRESSION "instruction_set_guard: skipped")
 endif()
 
+# The layers refuse an include that climbs back up (lpv/CMakeLists.txt).
+add_test(NAME layering_refuses_upward_includes
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DLAYERS=${PROJECT_BINARY_DIR}/layer_include
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layering_work -P ${CMAKE_CURRENT_SOURCE_DIR}/build/run_layering_test.cmake)
+
 # The notebooks run as tests (plain Python 3, standard library only).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
