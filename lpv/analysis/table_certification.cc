@@ -1,5 +1,8 @@
 #include "lpv/analysis/table_certification.h"
 
+#include <cmath>
+#include <cstdio>
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
@@ -59,6 +62,39 @@ TableMarginReport AnalyseTableMargins(const MatrixFunction& A, const MatrixFunct
   just_nodes.max_points = std::numeric_limits<long>::max();
   for (const Eigen::VectorXd& rho : DenseFrozenPoints(nodes, just_nodes)) report.nodes.push_back(at(rho));
   return report;
+}
+
+namespace {
+
+std::string Fixed(double x, int digits = 4) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*g", digits, x);
+  return buffer;
+}
+
+}  // namespace
+
+std::string ChannelMarginText(const LoopMargins& m) {
+  if (!m.closed_loop_stable) return "closed loop unstable (no margins)";
+  auto db = [](double x) { return std::isfinite(x) ? Fixed(x) + " dB" : std::string(x > 0 ? "inf dB" : "-inf dB"); };
+  return "gain [" + Fixed(m.lower_gain_margin) + ", " + Fixed(m.upper_gain_margin) + "] (" + db(m.lower_gain_margin_db) +
+         ", " + db(m.upper_gain_margin_db) + "), phase " + Fixed(m.phase_margin_deg) + " deg, disk " +
+         Fixed(m.disk_margin) + " (gain [" + Fixed(m.disk_lower_gain) + ", " + Fixed(m.disk_upper_gain) +
+         "], phase +-" + Fixed(m.disk_phase_margin_deg) + " deg)";
+}
+
+std::string TableMarginLine(const TableMarginReport& r) {
+  std::string line = "loop at input (" + std::to_string(r.points) + " frozen points): ";
+  if (r.unstable_points > 0) line += std::to_string(r.unstable_points) + " with an UNSTABLE frozen loop (no margins); ";
+  auto db = [](double x) { return x > 0.0 && std::isfinite(x) ? Fixed(20.0 * std::log10(x)) + " dB" : std::string(x > 0 ? "inf dB" : "-inf dB"); };
+  line += "every loop tolerates gain factors in [" + Fixed(r.max_lower_gain_margin) + ", " +
+          Fixed(r.min_upper_gain_margin) + "] (" + db(r.max_lower_gain_margin) + ", " + db(r.min_upper_gain_margin) +
+          "); smallest gain margin " + Fixed(r.min_gain_margin) +
+          (r.worst_gain.label.empty() ? "" : " at " + r.worst_gain.label) + ", smallest phase margin " +
+          Fixed(r.min_phase_margin_deg) + " deg" + (r.worst_phase.label.empty() ? "" : " at " + r.worst_phase.label) +
+          ", smallest disk margin " + Fixed(r.min_disk_margin) +
+          (r.worst_disk.label.empty() ? "" : " at " + r.worst_disk.label);
+  return line;
 }
 
 }  // namespace lpv

@@ -49,6 +49,15 @@ TableMarginReport AnalyseTableMargins(const MatrixFunction& A, const MatrixFunct
                                       const FrozenAnalysisOptions& options = {},
                                       const LoopMarginOptions& sweep = {});
 
+/// One line for people: "loop at input (N frozen points): every loop
+/// tolerates gain factors in [0.27, inf] (-11.4 dB, inf dB); smallest gain
+/// margin ... at ..., smallest phase margin 89 deg at ..., smallest disk
+/// margin ... at ...".
+std::string TableMarginLine(const TableMarginReport& r);
+/// "gain [0.27, inf] (-11.4 dB, inf dB), phase 89 deg, disk 0.9 (gain [..],
+/// phase +-48 deg)" for one channel.
+std::string ChannelMarginText(const LoopMargins& m);
+
 }  // namespace lpv
 
 #endif  // LPV_ANALYSIS_TABLE_CERTIFICATION_H_

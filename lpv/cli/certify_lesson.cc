@@ -24,6 +24,7 @@
 #include "lpv/analysis/evidence.h"
 #include "lpv/analysis/search.h"
 #include "lpv/analysis/table_certification.h"
+#include "lpv/analysis/table_loop_certification.h"
 #include "lpv/cli/certify_support.h"
 #include "lpv/cli/number_parsing.h"
 #include "problems/lesson/lesson_axis.h"
@@ -35,19 +36,6 @@ namespace lpv::cli {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-std::string Num(double x, int precision = 4) {
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s << std::setprecision(precision) << x;
-  return s.str();
-}
-
-struct ClassResult {
-  CertifyReport report;
-  bool searched = false;
-  SearchResult search;
-};
 
 }  // namespace
 
@@ -84,28 +72,16 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
     lesson::ValidateLessonNodes(nodes, *path);
   }
   const GainTable table = given ? *given : lesson::MakeLessonGainTable(nodes);
-  const MatrixFunctionPtr A = lesson::LessonStateMatrix();
-  const MatrixFunctionPtr B = lesson::LessonInputMatrix();
-  const MatrixFunctionPtr K = GainFunction(table);
-  const MatrixFunctionPtr closed = ClosedLoopFunction(A, B, K);
   const ParameterSet parameters = lesson::LessonParameters(rate, nodes);
   std::unique_ptr<LmiSolver> solver = MakeNamedSolver(setup.solver);
-
-  std::vector<ClassResult> results;
-  for (const LyapunovClass& c : classes) {
-    ClassResult r;
-    CertifyOptions options = setup.options;
-    options.lyapunov = c;
-    r.report = Certify(*closed, parameters, *solver, options);
-    if (search) {
-      SearchOptions s;
-      s.certify = options;
-      r.search = Search(*closed, parameters, *solver, SearchTarget::Parse("rate"), s);
-      r.searched = true;
-    }
-    results.push_back(std::move(r));
-  }
-  const TableMarginReport margins = AnalyseTableMargins(*A, *B, *K, {nodes}, {"rho"}, setup.options.frozen);
+  TableLoopCertificationOptions loop_options;
+  loop_options.certify = setup.options;
+  loop_options.classes = classes;
+  loop_options.search_rates = search;
+  const TableLoopCertificationReport loop = CertifyTableLoop(lesson::LessonStateMatrix(), lesson::LessonInputMatrix(),
+                                                             table, parameters, *solver, loop_options);
+  const std::vector<TableLoopClassResult>& results = loop.classes;
+  const TableMarginReport& margins = loop.margins;
   const CertifyReport& first = results.front().report;
   if (auto dir = parsed.Text("--evidence")) {
     // The package records the first class's certificate at the rate bound.
@@ -129,7 +105,7 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
     j["margin"] = first.margin;
     j["frozen"] = first.frozen.stable ? "stable" : "unstable";
     Json list = Json::array();
-    for (const ClassResult& r : results) {
+    for (const TableLoopClassResult& r : results) {
       Json c;
       c["lyapunov"] = r.report.lyapunov.ToString();
       c["verdict"] = VerdictName(r.report.verdict);
@@ -173,40 +149,9 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
   for (double n : nodes) std::cout << " " << n;
   std::cout << ", |rho'| <= " << rate << " 1/s, rho in [0, 1]\n"
             << "  closed loop A(rho) - Bu(rho) K(rho), K interpolated over the nodes as the runtime does\n";
-  std::cout << "  frozen: " << (first.frozen.stable ? "stable" : "UNSTABLE") << " at " << first.frozen.points
-            << " points; worst abscissa " << Num(first.frozen.worst_abscissa.spectral_abscissa) << " 1/s at "
-            << first.frozen.worst_abscissa.label << ", worst damping "
-            << Num(first.frozen.worst_damping.min_damping) << " at " << first.frozen.worst_damping.label << "\n";
-  for (std::size_t i = 0; i < first.frozen.nodes.size(); ++i) {
-    const FrozenPointReport& p = first.frozen.nodes[i];
-    std::cout << "    node " << p.label << ": damping " << Num(p.min_damping) << ", natural frequency "
-              << Num(p.modes.front().natural_frequency) << " rad/s";
-    if (i < margins.nodes.size()) std::cout << "; " << ChannelMarginText(margins.nodes[i].margins[0]);
-    std::cout << "\n";
-  }
-  std::cout << "  " << TableMarginLine(margins) << "\n";
   std::ostringstream at;
   at << "at |rho'| <= " << rate;
-  TextTable by_class({"Lyapunov class", at.str(), "guarantee", "largest certified rate"},
-                  std::vector<TextTable::Align>(4, TextTable::Align::kLeft));
-  for (const ClassResult& r : results) {
-    std::ostringstream verdict;
-    verdict << VerdictName(r.report.verdict);
-    if (r.report.verdict == Verdict::kFeasible) verdict << ", margin " << Num(r.report.margin, 3);
-    std::ostringstream largest;
-    if (r.searched && r.search.rate_independent) {
-      largest << (r.search.has_certified ? "any rate (a constant P has no rate term)" : "none, at any rate");
-    } else if (r.searched) {
-      largest << (r.search.has_certified ? Num(r.search.certified, 5) : std::string("none")) << " (bracket ["
-              << (r.search.has_certified ? Num(r.search.certified, 5) : std::string("none")) << ", "
-              << (r.search.has_not_certified ? Num(r.search.not_certified, 5) : std::string("not reached"))
-              << "], " << r.search.evaluations << " certifications, " << r.search.solves << " LMI solves)";
-    } else {
-      largest << "not searched";
-    }
-    by_class.AddRow({r.report.lyapunov.ToString(), verdict.str(), CertificateGuaranteeName(r.report.guarantee), largest.str()});
-  }
-  by_class.Print(std::cout, "  ", " | ");
+  std::cout << loop.FullReport(at.str());
   return 0;
 }
 

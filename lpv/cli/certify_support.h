@@ -75,14 +75,6 @@ nlohmann::ordered_json LoopMarginsJson(const LoopMargins& m);
 /// The "loop_margins" object of `lpv certify --table` and `lpv certify
 /// lesson`: the worst figures over the dense set and where.
 nlohmann::ordered_json TableMarginJson(const TableMarginReport& r);
-/// One line for people: "loop at input (N frozen points): gain may change
-/// by a factor 0.27 (-11.4 dB) to inf (inf dB) ..., smallest phase margin
-/// 89 deg at ..., smallest disk margin ... at ...".
-std::string TableMarginLine(const TableMarginReport& r);
-/// "gain [0.27, inf] (-11.4 dB, inf dB), phase 89 deg, disk 0.9 (+-48 deg)"
-/// for one channel.
-std::string ChannelMarginText(const LoopMargins& m);
-
 /// The multi-line report of `lpv certify`.
 void PrintCertifyReport(std::ostream& out, const std::string& name, const CertifyReport& report,
                         double decay);

@@ -14,6 +14,7 @@
 #include "lpv/analysis/certify.h"
 #include "lpv/analysis/closed_loop.h"
 #include "lpv/analysis/table_certification.h"
+#include "lpv/analysis/table_loop_certification.h"
 #include "lpv/lmi/csdp_solver.h"
 #include "lpv/lmi/ipopt_solver.h"
 #include "problems/lesson/lesson_axis.h"
@@ -56,6 +57,43 @@ TEST(LessonCertificationTest, EnvelopeIsCertifiedAtTheRateBoundByEveryClass) {
       EXPECT_GT(r.margin, 0.0);
     }
   }
+}
+
+TEST(LessonCertificationTest, TableLoopWorkflowIsCertifyAndSearchPerClass) {
+  // lpv::CertifyTableLoop (the workflow behind `lpv certify lesson`) gives,
+  // per class, what Certify and Search give on the same closed loop, and
+  // its report prints one row per class.
+  const std::vector<double> nodes = DefaultLessonNodes();
+  const GainTable table = MakeLessonGainTable(nodes);
+  const ParameterSet parameters = LessonParameters(0.9, nodes);
+  auto solver = MakeIpoptSolver();
+  TableLoopCertificationOptions options;
+  options.classes = {LyapunovClass::Parse("constant"), LyapunovClass::Parse("affine")};
+  const TableLoopCertificationReport loop =
+      CertifyTableLoop(LessonStateMatrix(), LessonInputMatrix(), table, parameters, *solver, options);
+  ASSERT_EQ(loop.classes.size(), 2u);
+  for (const TableLoopClassResult& r : loop.classes) {
+    CertifyOptions direct;
+    direct.lyapunov = r.report.lyapunov;
+    const CertifyReport d = Certify(*LessonClosedLoop(table), parameters, *solver, direct);
+    EXPECT_EQ(r.report.verdict, Verdict::kFeasible) << r.report.summary;
+    // The same problem on the same backend: the same optimum to rounding.
+    EXPECT_NEAR(r.report.margin, d.margin, 1e-9 * d.margin) << r.report.lyapunov.ToString();
+    EXPECT_TRUE(r.searched);
+  }
+  EXPECT_TRUE(loop.classes[0].search.rate_independent);    // a constant P has no rate term
+  EXPECT_GE(loop.classes[1].search.certified, 0.9);        // certified at the bound, so above it
+  EXPECT_EQ(loop.margins.nodes.size(), nodes.size());
+  const std::string text = loop.FullReport("at |rho'| <= 0.9");
+  EXPECT_NE(text.find("  constant       | feasible"), std::string::npos) << text;
+  EXPECT_NE(text.find("  affine         | feasible"), std::string::npos) << text;
+  EXPECT_NE(text.find("any rate (a constant P has no rate term)"), std::string::npos) << text;
+  options.search_rates = false;
+  options.classes = {LyapunovClass::Parse("constant")};
+  const TableLoopCertificationReport quick =
+      CertifyTableLoop(LessonStateMatrix(), LessonInputMatrix(), table, parameters, *solver, options);
+  EXPECT_FALSE(quick.classes.front().searched);
+  EXPECT_NE(quick.FullReport("x").find("not searched"), std::string::npos);
 }
 
 TEST(LessonCertificationTest, LoopMarginsAtTheNodes) {
