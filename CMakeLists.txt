@@ -71,9 +71,9 @@ set_target_properties(lpv_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTA
 install(TARGETS lpv_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY lpv/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lpv
         FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE PATTERN "internal" EXCLUDE)
-# The built-in problems (the lesson's scenario, ...) are part of liblpv; their
-# headers keep their "problems/..." include paths under include/lpv-extras.
-install(DIRECTORY problems/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lpv-extras/problems
+# The examples (the lesson's loop, a registered plant) are part of liblpv;
+# their headers keep their "examples/..." include paths under include/lpv-extras.
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lpv-extras/examples
         FILES_MATCHING PATTERN "*.h")
 install(EXPORT lpvTargets NAMESPACE lpv:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lpv)
 configure_package_config_file(cmake/lpvConfig.cmake.in

@@ -20,9 +20,9 @@
 #include "lpv/campaign/campaign.h"
 #include "lpv/sim/cvode_factory.h"
 #include "lpv/sim/rk4_integrator.h"
-#include "problems/lesson/lesson_campaign.h"
-#include "problems/lesson/lesson_design.h"
-#include "problems/lesson/lesson_registration.h"
+#include "examples/lesson/lesson_campaign.h"
+#include "examples/lesson/lesson_design.h"
+#include "examples/lesson/lesson_registration.h"
 
 namespace {
 

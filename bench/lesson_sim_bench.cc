@@ -14,8 +14,8 @@
 #include "bench/support/alloc_counter.h"
 #include "lpv/sim/cvode_factory.h"
 #include "lpv/sim/rk4_integrator.h"
-#include "problems/lesson/lesson_reference.h"
-#include "problems/lesson/lesson_scenario.h"
+#include "examples/lesson/lesson_reference.h"
+#include "examples/lesson/lesson_scenario.h"
 
 namespace {
 

@@ -55,7 +55,7 @@ lpv_layer(csdp      DIR solvers/csdp  USES lmi)
 lpv_layer(cvode     DIR solvers/cvode USES sim
           LIBS SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 # The lesson's example: a registered plant over the library (above it).
-lpv_layer(lesson    DIR problems/lesson USES campaign synthesis)
+lpv_layer(lesson    DIR examples/lesson USES campaign synthesis)
 
 set(LPV_LAYER_OBJECTS "")
 foreach(layer ${LPV_LAYERS})

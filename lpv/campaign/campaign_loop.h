@@ -1,7 +1,7 @@
 // Pieces of a campaign run that every scenario shares (lpv/campaign/
 // campaign.h): the faulty scheduling measurement, the sensor model, and the
 // run's metrics and verdict from a finished simulation. The lesson's loop
-// (problems/lesson/lesson_campaign.h) and a model's loop
+// (examples/lesson/lesson_campaign.h) and a model's loop
 // (model_campaign.h) differ only in their plant.
 #ifndef LPV_CAMPAIGN_CAMPAIGN_LOOP_H_
 #define LPV_CAMPAIGN_CAMPAIGN_LOOP_H_

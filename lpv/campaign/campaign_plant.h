@@ -2,7 +2,7 @@
 // their "scenario" (lpv-campaign/1, docs/formats.md), beside the file-based
 // scenario "model". The library knows none by name: a plant is registered
 // by the code that provides it (the lesson's loop: lpv::lesson::RegisterLesson
-// in problems/lesson/lesson_registration.h, called by the `lpv` program), so
+// in examples/lesson/lesson_registration.h, called by the `lpv` program), so
 // campaigns, their loader and their runner branch on what a registered plant
 // declares, never on its name.
 //

@@ -27,9 +27,9 @@
 #include "lpv/analysis/table_loop_certification.h"
 #include "lpv/cli/certify_support.h"
 #include "lpv/cli/number_parsing.h"
-#include "problems/lesson/lesson_axis.h"
-#include "problems/lesson/lesson_design.h"
-#include "problems/lesson/lesson_lpv.h"
+#include "examples/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_design.h"
+#include "examples/lesson/lesson_lpv.h"
 
 namespace lpv::cli {
 

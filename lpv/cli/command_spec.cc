@@ -17,7 +17,7 @@
 #include "lpv/sim/cvode_factory.h"
 #include "lpv/synthesis/gain_interpolation.h"
 #include "lpv/synthesis/synthesis.h"
-#include "problems/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_axis.h"
 
 namespace lpv::cli {
 

@@ -49,10 +49,10 @@
 #include "lpv/schedule/gain_table.h"
 #include "lpv/sim/csv_writer.h"
 #include "lpv/cli/number_parsing.h"
-#include "problems/lesson/lesson_axis.h"
-#include "problems/lesson/lesson_design.h"
-#include "problems/lesson/lesson_falsify.h"
-#include "problems/lesson/lesson_lpv.h"
+#include "examples/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_design.h"
+#include "examples/lesson/lesson_falsify.h"
+#include "examples/lesson/lesson_lpv.h"
 
 namespace lpv::cli {
 

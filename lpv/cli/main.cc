@@ -11,7 +11,7 @@
 #include "lpv/cli/commands.h"
 #include "lpv/core/build_info.h"
 #include "lpv/core/error.h"
-#include "problems/lesson/lesson_registration.h"
+#include "examples/lesson/lesson_registration.h"
 
 namespace {
 

@@ -32,9 +32,9 @@
 #include "lpv/core/error.h"
 #include "lpv/falsify/rate_brackets.h"
 #include "lpv/model/problem_file.h"
-#include "problems/lesson/lesson_axis.h"
-#include "problems/lesson/lesson_design.h"
-#include "problems/lesson/lesson_lpv.h"
+#include "examples/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_design.h"
+#include "examples/lesson/lesson_lpv.h"
 
 namespace lpv::cli {
 

@@ -34,7 +34,7 @@
 #include "lpv/sim/csv_writer.h"
 #include "lpv/sim/cvode_factory.h"
 #include "lpv/sim/rk4_integrator.h"
-#include "problems/lesson/lesson_scenario.h"
+#include "examples/lesson/lesson_scenario.h"
 
 namespace lpv::cli {
 

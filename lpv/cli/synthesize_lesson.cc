@@ -35,10 +35,10 @@
 #include "lpv/core/error.h"
 #include "lpv/sim/cvode_factory.h"
 #include "lpv/synthesis/synthesis.h"
-#include "problems/lesson/lesson_axis.h"
-#include "problems/lesson/lesson_design.h"
-#include "problems/lesson/lesson_lpv.h"
-#include "problems/lesson/lesson_scenario.h"
+#include "examples/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_design.h"
+#include "examples/lesson/lesson_lpv.h"
+#include "examples/lesson/lesson_scenario.h"
 
 namespace lpv::cli {
 

@@ -32,7 +32,7 @@
 #include "lpv/core/sha256.h"
 #include "lpv/model/problem_file.h"
 #include "lpv/schedule/gain_table.h"
-#include "problems/lesson/lesson_lpv.h"
+#include "examples/lesson/lesson_lpv.h"
 
 namespace lpv::cli {
 

@@ -1,4 +1,4 @@
-// Tests of lpv/campaign: campaign files (the example in problems/lesson and
+// Tests of lpv/campaign: campaign files (the example in examples/lesson and
 // malformed ones), time signals (rate bounds, determinism), runs identical
 // whatever the thread count and sharding, faults with their expected
 // effects, criteria, merge errors, and the CLI.
@@ -23,7 +23,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string Example() { return std::string(LPV_SOURCE_DIR) + "/problems/lesson/campaign.json"; }
+std::string Example() { return std::string(LPV_SOURCE_DIR) + "/examples/lesson/campaign.json"; }
 
 // A short campaign (5 s at dt 0.01 with RK4: fast enough for the sanitizer build).
 json Small() {

@@ -29,8 +29,8 @@ TEST(OutputPathTest, UnwritableOutputsAreRefusedBeforeAnyWork) {
   std::filesystem::create_directories(dir + "/x");
   for (const std::string& command :
        {"rates " + pumped + " --csv " + missing + ".csv", "falsify " + pumped + " --csv " + missing + ".csv",
-        "simulate lesson --csv " + missing + ".csv", "campaign " + ProblemPath("lesson/campaign.json") + " --out " + missing,
-        "campaign " + ProblemPath("lesson/campaign.json") + " --csv " + missing,
+        "simulate lesson --csv " + missing + ".csv", "campaign " + std::string(LPV_SOURCE_DIR) + "/examples/lesson/campaign.json" + " --out " + missing,
+        "campaign " + std::string(LPV_SOURCE_DIR) + "/examples/lesson/campaign.json" + " --csv " + missing,
         "synthesize " + pitch + " --table-out " + missing, "certify " + pumped + " --evidence " + missing + "/a/b",
         "certify " + pumped + " --evidence " + dir, "export-sdpa " + pumped + " " + missing,
         "interpolate " + pitch + " --table " + table + " --table-out " + missing,

@@ -9,8 +9,8 @@
 #include "lpv/schedule/gain_table.h"
 #include "lpv/schedule/scheduled_controller.h"
 #include "lpv/sim/rk4_integrator.h"
-#include "problems/lesson/lesson_reference.h"
-#include "problems/lesson/lesson_scenario.h"
+#include "examples/lesson/lesson_reference.h"
+#include "examples/lesson/lesson_scenario.h"
 
 int main() {
   lpv::RectilinearGrid grid({{"rho", "1", {0.0, 1.0}}});

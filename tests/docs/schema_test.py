@@ -7,7 +7,7 @@ LPV is the built CLI (lpv), SOURCE_DIR the repository (default: two levels
 above this file). Needs Python 3 and jsonschema (Debian's python3-jsonschema;
 run it with /usr/bin/python3). Checks, in a few seconds:
 
-  a. every *.json under problems/ (recursively), and every JSON file under
+  a. every *.json under problems/ and examples/ (recursively), and every JSON file under
      tests/ whose "format" is an lpv format ("lpv-..."), is valid against the
      schema of its "format"; a file whose format has no schema fails. Files
      lpv writes are checked too: a gain table (synthesize --table-out),
@@ -549,7 +549,8 @@ class Test:
 
         # (a) and (c): problems/ and the tests/ fixtures.
         to_validate = []
-        for path in sorted(glob.glob(os.path.join(self.source, "problems", "**", "*.json"), recursive=True)):
+        for path in sorted(glob.glob(os.path.join(self.source, "problems", "**", "*.json"), recursive=True) +
+                           glob.glob(os.path.join(self.source, "examples", "**", "*.json"), recursive=True)):
             rel = os.path.relpath(path, self.source)
             if self.check_valid(path, rel, schemas) is not None:
                 to_validate.append((path, rel))

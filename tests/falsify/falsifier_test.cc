@@ -20,8 +20,8 @@
 #include "lpv/analysis/closed_loop.h"
 #include "lpv/core/error.h"
 #include "lpv/model/problem_file.h"
-#include "problems/lesson/lesson_design.h"
-#include "problems/lesson/lesson_lpv.h"
+#include "examples/lesson/lesson_design.h"
+#include "examples/lesson/lesson_lpv.h"
 #include "tests/support/cli_runner.h"
 
 namespace lpv {

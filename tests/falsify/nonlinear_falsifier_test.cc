@@ -1,5 +1,5 @@
 // Tests of lpv/falsify/nonlinear_falsifier.h and the lesson's nonlinear loop
-// (problems/lesson/lesson_falsify.h):
+// (examples/lesson/lesson_falsify.h):
 //  - the Markus-Yamabe polytope (every frozen system stable, switching
 //    destabilises it, growth >= 1/2: Markus & Yamabe 1960) with a cubic
 //    term -beta |x|^2 x: at a tiny amplitude the nonlinear loop grows like
@@ -20,9 +20,9 @@
 
 #include "lpv/core/error.h"
 #include "lpv/model/problem_file.h"
-#include "problems/lesson/lesson_design.h"
-#include "problems/lesson/lesson_falsify.h"
-#include "problems/lesson/lesson_lpv.h"
+#include "examples/lesson/lesson_design.h"
+#include "examples/lesson/lesson_falsify.h"
+#include "examples/lesson/lesson_lpv.h"
 #include "tests/support/cli_runner.h"
 
 namespace lpv {

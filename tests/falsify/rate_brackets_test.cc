@@ -19,8 +19,8 @@
 #include "lpv/lmi/ipopt_solver.h"
 #include "lpv/model/problem_file.h"
 #include "lpv/schedule/gain_table.h"
-#include "problems/lesson/lesson_design.h"
-#include "problems/lesson/lesson_lpv.h"
+#include "examples/lesson/lesson_design.h"
+#include "examples/lesson/lesson_lpv.h"
 #include "tests/support/cli_runner.h"
 
 namespace lpv {

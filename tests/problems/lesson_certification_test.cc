@@ -17,9 +17,9 @@
 #include "lpv/analysis/table_loop_certification.h"
 #include "lpv/lmi/csdp_solver.h"
 #include "lpv/lmi/ipopt_solver.h"
-#include "problems/lesson/lesson_axis.h"
-#include "problems/lesson/lesson_design.h"
-#include "problems/lesson/lesson_lpv.h"
+#include "examples/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_design.h"
+#include "examples/lesson/lesson_lpv.h"
 #include "tests/support/cli_runner.h"
 
 namespace lpv::lesson {

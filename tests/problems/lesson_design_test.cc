@@ -1,5 +1,5 @@
 // Tests of the lesson's closed-form node design and its gain table.
-#include "problems/lesson/lesson_design.h"
+#include "examples/lesson/lesson_design.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "lpv/core/error.h"
-#include "problems/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_axis.h"
 
 namespace lpv::lesson {
 namespace {

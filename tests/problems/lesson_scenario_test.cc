@@ -1,7 +1,7 @@
 // The lesson's scenario through the lpv runtime (ScheduleConditioner ->
 // ScheduledController -> ClosedLoopSimulator) against the lesson's printed
 // numbers and against the plain transcription in lesson_reference.
-#include "problems/lesson/lesson_scenario.h"
+#include "examples/lesson/lesson_scenario.h"
 
 #include <gtest/gtest.h>
 
@@ -16,8 +16,8 @@
 #include "lpv/sim/csv_writer.h"
 #include "lpv/sim/cvode_factory.h"
 #include "lpv/sim/rk4_integrator.h"
-#include "problems/lesson/lesson_design.h"
-#include "problems/lesson/lesson_reference.h"
+#include "examples/lesson/lesson_design.h"
+#include "examples/lesson/lesson_reference.h"
 
 namespace lpv::lesson {
 namespace {

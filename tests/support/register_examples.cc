@@ -1,7 +1,7 @@
 // Every test program registers the example plants before main(), as the
-// `lpv` program does at its start (problems/lesson/lesson_registration.h):
+// `lpv` program does at its start (examples/lesson/lesson_registration.h):
 // tests load lesson campaigns through the library.
-#include "problems/lesson/lesson_registration.h"
+#include "examples/lesson/lesson_registration.h"
 
 namespace {
 

@@ -3,8 +3,8 @@
 // and disturbance, the lesson's conditioner and gain table, the run's
 // sensor model (bias, Gaussian noise, delay) and faults, through the
 // ClosedLoopSimulator with the caller's integrator (one per worker thread).
-#ifndef LPV_PROBLEMS_LESSON_LESSON_CAMPAIGN_H_
-#define LPV_PROBLEMS_LESSON_LESSON_CAMPAIGN_H_
+#ifndef LPV_EXAMPLES_LESSON_LESSON_CAMPAIGN_H_
+#define LPV_EXAMPLES_LESSON_LESSON_CAMPAIGN_H_
 
 #include "lpv/campaign/campaign.h"
 #include "lpv/campaign/campaign_result.h"
@@ -23,4 +23,4 @@ CampaignResult RunLessonCampaign(const Campaign& campaign, const CampaignRun& ru
 
 }  // namespace lpv::lesson
 
-#endif  // LPV_PROBLEMS_LESSON_LESSON_CAMPAIGN_H_
+#endif  // LPV_EXAMPLES_LESSON_LESSON_CAMPAIGN_H_

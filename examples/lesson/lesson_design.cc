@@ -1,10 +1,10 @@
-#include "problems/lesson/lesson_design.h"
+#include "examples/lesson/lesson_design.h"
 
 #include <cmath>
 #include <utility>
 
 #include "lpv/core/error.h"
-#include "problems/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_axis.h"
 
 namespace lpv::lesson {
 

@@ -4,8 +4,8 @@
 // ClosedLoopSimulator with the chosen integrator. The plant is driven by the
 // raw schedule held over each interval (the lesson integrates with
 // rho_raw(t_k)); the controller by the conditioned one. x(0) = 0.
-#ifndef LPV_PROBLEMS_LESSON_LESSON_SCENARIO_H_
-#define LPV_PROBLEMS_LESSON_LESSON_SCENARIO_H_
+#ifndef LPV_EXAMPLES_LESSON_LESSON_SCENARIO_H_
+#define LPV_EXAMPLES_LESSON_LESSON_SCENARIO_H_
 
 #include <memory>
 #include <string>
@@ -15,8 +15,8 @@
 #include "lpv/sim/closed_loop_simulator.h"
 #include "lpv/sim/csv_writer.h"
 #include "lpv/sim/integrator.h"
-#include "problems/lesson/lesson_axis.h"
-#include "problems/lesson/lesson_design.h"
+#include "examples/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_design.h"
 
 namespace lpv::lesson {
 
@@ -76,4 +76,4 @@ CsvTable LessonCsvTable(const SimulationTrace& trace);
 
 }  // namespace lpv::lesson
 
-#endif  // LPV_PROBLEMS_LESSON_LESSON_SCENARIO_H_
+#endif  // LPV_EXAMPLES_LESSON_LESSON_SCENARIO_H_

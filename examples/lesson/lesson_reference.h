@@ -2,8 +2,8 @@
 // a struct per node, linear-scan interpolation, the lesson's RK4 step, doubles
 // only, no lpv runtime code. It is the independent reference for the tests of
 // the lpv runtime and the peer in the benchmark.
-#ifndef LPV_PROBLEMS_LESSON_LESSON_REFERENCE_H_
-#define LPV_PROBLEMS_LESSON_LESSON_REFERENCE_H_
+#ifndef LPV_EXAMPLES_LESSON_LESSON_REFERENCE_H_
+#define LPV_EXAMPLES_LESSON_LESSON_REFERENCE_H_
 
 #include <array>
 #include <cstddef>
@@ -32,4 +32,4 @@ ReferenceMetrics RunLessonReference(const std::vector<double>& nodes, double dt,
 
 }  // namespace lpv::lesson
 
-#endif  // LPV_PROBLEMS_LESSON_LESSON_REFERENCE_H_
+#endif  // LPV_EXAMPLES_LESSON_LESSON_REFERENCE_H_

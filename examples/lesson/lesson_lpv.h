@@ -5,8 +5,8 @@
 // with a = 0.8 + 0.7 rho, b = 1.4 - 0.5 rho, g = 1 / (1 + 0.8 rho), and the
 // scheduling parameter rho in the envelope [0, 1] with the implementation's
 // rate bound |rho'| <= 0.9 (the schedule filter's rate limit, §3).
-#ifndef LPV_PROBLEMS_LESSON_LESSON_LPV_H_
-#define LPV_PROBLEMS_LESSON_LESSON_LPV_H_
+#ifndef LPV_EXAMPLES_LESSON_LESSON_LPV_H_
+#define LPV_EXAMPLES_LESSON_LESSON_LPV_H_
 
 #include <vector>
 
@@ -33,4 +33,4 @@ MatrixFunctionPtr LessonClosedLoop(const GainTable& table);
 
 }  // namespace lpv::lesson
 
-#endif  // LPV_PROBLEMS_LESSON_LESSON_LPV_H_
+#endif  // LPV_EXAMPLES_LESSON_LESSON_LPV_H_

@@ -1,4 +1,4 @@
-#include "problems/lesson/lesson_lpv.h"
+#include "examples/lesson/lesson_lpv.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 
 #include "lpv/analysis/closed_loop.h"
 #include "lpv/core/error.h"
-#include "problems/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_axis.h"
 
 namespace lpv::lesson {
 

@@ -1,13 +1,13 @@
-#include "problems/lesson/lesson_registration.h"
+#include "examples/lesson/lesson_registration.h"
 
 #include <memory>
 #include <mutex>
 
 #include "lpv/campaign/campaign_plant.h"
 #include "lpv/campaign/time_signal.h"
-#include "problems/lesson/lesson_axis.h"
-#include "problems/lesson/lesson_campaign.h"
-#include "problems/lesson/lesson_design.h"
+#include "examples/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_campaign.h"
+#include "examples/lesson/lesson_design.h"
 
 namespace lpv::lesson {
 

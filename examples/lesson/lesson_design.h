@@ -3,8 +3,8 @@
 // zeta = 0.85, wn(rho) = 2.2 - 0.4 rho, giving
 //   k1 = (wn^2 - b) / g,  k2 = (2 zeta wn - a) / g,  kr = wn^2 / g
 // for u = -k1 x1 - k2 x2 + kr r.
-#ifndef LPV_PROBLEMS_LESSON_LESSON_DESIGN_H_
-#define LPV_PROBLEMS_LESSON_LESSON_DESIGN_H_
+#ifndef LPV_EXAMPLES_LESSON_LESSON_DESIGN_H_
+#define LPV_EXAMPLES_LESSON_LESSON_DESIGN_H_
 
 #include <string>
 #include <vector>
@@ -48,4 +48,4 @@ std::vector<double> DefaultLessonNodes();
 
 }  // namespace lpv::lesson
 
-#endif  // LPV_PROBLEMS_LESSON_LESSON_DESIGN_H_
+#endif  // LPV_EXAMPLES_LESSON_LESSON_DESIGN_H_

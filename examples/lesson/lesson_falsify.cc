@@ -1,11 +1,11 @@
-#include "problems/lesson/lesson_falsify.h"
+#include "examples/lesson/lesson_falsify.h"
 
 #include <algorithm>
 
 #include "lpv/analysis/closed_loop.h"
 #include "lpv/core/error.h"
-#include "problems/lesson/lesson_axis.h"
-#include "problems/lesson/lesson_lpv.h"
+#include "examples/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_lpv.h"
 
 namespace lpv::lesson {
 

@@ -5,8 +5,8 @@
 // schedule that an adversary chooses within the rate bound. x = 0 is an
 // equilibrium for every rho; the linearisation there is the interpolated
 // LPV closed loop LessonClosedLoop(table).
-#ifndef LPV_PROBLEMS_LESSON_LESSON_FALSIFY_H_
-#define LPV_PROBLEMS_LESSON_LESSON_FALSIFY_H_
+#ifndef LPV_EXAMPLES_LESSON_LESSON_FALSIFY_H_
+#define LPV_EXAMPLES_LESSON_LESSON_FALSIFY_H_
 
 #include <memory>
 
@@ -22,4 +22,4 @@ NonlinearLoop LessonNonlinearLoop(std::shared_ptr<const GainTable> table);
 
 }  // namespace lpv::lesson
 
-#endif  // LPV_PROBLEMS_LESSON_LESSON_FALSIFY_H_
+#endif  // LPV_EXAMPLES_LESSON_LESSON_FALSIFY_H_

@@ -1,4 +1,4 @@
-#include "problems/lesson/lesson_campaign.h"
+#include "examples/lesson/lesson_campaign.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include "lpv/schedule/schedule_conditioner.h"
 #include "lpv/schedule/scheduled_controller.h"
 #include "lpv/sim/closed_loop_simulator.h"
-#include "problems/lesson/lesson_axis.h"
-#include "problems/lesson/lesson_scenario.h"
+#include "examples/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_scenario.h"
 
 namespace lpv::lesson {
 

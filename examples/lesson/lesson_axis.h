@@ -5,8 +5,8 @@
 // with a(rho) = 0.8 + 0.7 rho, b(rho) = 1.4 - 0.5 rho, g(rho) = 1 / (1 + 0.8 rho),
 // its reference command, raw scheduling signal and implementation constants.
 // Time in seconds; x1 "position", x2 "rate", u the control, rho dimensionless.
-#ifndef LPV_PROBLEMS_LESSON_LESSON_AXIS_H_
-#define LPV_PROBLEMS_LESSON_LESSON_AXIS_H_
+#ifndef LPV_EXAMPLES_LESSON_LESSON_AXIS_H_
+#define LPV_EXAMPLES_LESSON_LESSON_AXIS_H_
 
 #include "lpv/model/signal.h"
 #include "lpv/sim/continuous_plant.h"
@@ -65,4 +65,4 @@ class LessonAxisPlant final : public ContinuousPlant {
 
 }  // namespace lpv::lesson
 
-#endif  // LPV_PROBLEMS_LESSON_LESSON_AXIS_H_
+#endif  // LPV_EXAMPLES_LESSON_LESSON_AXIS_H_

@@ -1,4 +1,4 @@
-#include "problems/lesson/lesson_scenario.h"
+#include "examples/lesson/lesson_scenario.h"
 
 #include <memory>
 #include <utility>

@@ -3,8 +3,8 @@
 // campaigns of scenario "lesson" (lpv-campaign/1) and the time signals
 // "lesson_schedule" and "lesson_reference" calls RegisterLesson() once
 // before loading campaigns. The `lpv` program does so at start.
-#ifndef LPV_PROBLEMS_LESSON_LESSON_REGISTRATION_H_
-#define LPV_PROBLEMS_LESSON_LESSON_REGISTRATION_H_
+#ifndef LPV_EXAMPLES_LESSON_LESSON_REGISTRATION_H_
+#define LPV_EXAMPLES_LESSON_LESSON_REGISTRATION_H_
 
 namespace lpv::lesson {
 
@@ -16,4 +16,4 @@ void RegisterLesson();
 
 }  // namespace lpv::lesson
 
-#endif  // LPV_PROBLEMS_LESSON_LESSON_REGISTRATION_H_
+#endif  // LPV_EXAMPLES_LESSON_LESSON_REGISTRATION_H_

@@ -1,6 +1,6 @@
 // Deliberately independent of the lpv runtime: everything below follows the
 // lesson's program line by line (same formulas, same order of operations).
-#include "problems/lesson/lesson_reference.h"
+#include "examples/lesson/lesson_reference.h"
 
 #include <algorithm>
 #include <cmath>

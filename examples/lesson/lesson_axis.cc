@@ -1,4 +1,4 @@
-#include "problems/lesson/lesson_axis.h"
+#include "examples/lesson/lesson_axis.h"
 
 #include <algorithm>
 #include <cmath>
