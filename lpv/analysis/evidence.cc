@@ -18,6 +18,7 @@
 #include "lpv/analysis/simplex_lyapunov.h"
 #include "lpv/core/internal/file_format.h"
 #include "lpv/core/internal/json_text.h"
+#include "lpv/core/internal/json_values.h"
 #include "lpv/core/build_info.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
@@ -233,7 +234,24 @@ EvidencePackage ReadEvidence(const std::string& dir) {
                         p.at("grid").get<std::vector<double>>(), path, "parameters");
     }
     package.parameters = ParameterSet(std::move(list), path);
-    package.polytope_vertices = doc.at("polytope_vertices").get<std::size_t>();
+    package.polytope_vertices = static_cast<std::size_t>(
+        internal::ReadInteger(internal::RequireKey(doc, "polytope_vertices", path, ""), path, "polytope_vertices", 0,
+                              std::numeric_limits<int>::max()));
+    // The settings RecheckEvidence reads, by type (their values are the
+    // re-check's to judge: a max_cells of 0 does not check out).
+    const nlohmann::json& settings =
+        internal::RequireObject(internal::RequireKey(doc, "settings", path, ""), path, "settings");
+    if (settings.contains("max_cells")) {
+      internal::ReadInteger(settings.at("max_cells"), path, "settings.max_cells", 0,
+                            std::int64_t{1} << 53);
+    }
+    if (settings.contains("margin_fraction")) {
+      internal::ReadNumber(settings.at("margin_fraction"), path, "settings.margin_fraction");
+    }
+    if (settings.contains("polya_order")) {
+      internal::ReadInteger(settings.at("polya_order"), path, "settings.polya_order", 0,
+                            std::numeric_limits<int>::max());
+    }
     package.axes = doc.at("axes").get<std::vector<std::vector<double>>>();
     const nlohmann::json& result = doc.at("result");
     package.verdict = result.at("verdict").get<std::string>();

@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include "lpv/core/internal/file_format.h"
+#include "lpv/core/internal/json_keys.h"
 #include "lpv/core/internal/json_text.h"
+#include "lpv/core/internal/json_values.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
 #include "lpv/model/problem_file.h"
@@ -21,17 +23,23 @@ namespace {
 
 using Json = nlohmann::json;
 
+// An object whose keys are all in `allowed` (the message of an unknown one
+// lists them).
 void AllowKeys(const Json& object, const std::set<std::string>& allowed, const std::string& source,
                const std::string& field) {
-  if (!object.is_object()) ThrowInputError(source, field, "must be an object", internal::QuoteJson(object));
-  for (const auto& [key, value] : object.items()) {
-    if (allowed.count(key) == 0) ThrowInputError(source, field.empty() ? key : field + "." + key, "unknown key");
-  }
+  internal::RequireObject(object, source, field);
+  internal::RejectUnknownKeys(object, source, field, allowed);
 }
 
+// A number of magnitude at most 1e100 (lpv/core/input_limits.h), as in the
+// other loaders.
 double Finite(const Json& v, const std::string& source, const std::string& field) {
-  if (!v.is_number() || !std::isfinite(v.get<double>())) ThrowInputError(source, field, "must be a finite number", internal::QuoteJson(v));
-  return v.get<double>();
+  return internal::ReadNumber(v, source, field);
+}
+
+// A whole number in [0, max] (2.0 counts; 2.5 does not).
+std::size_t Count(const Json& v, const std::string& source, const std::string& field, std::int64_t max) {
+  return static_cast<std::size_t>(internal::ReadInteger(v, source, field, 0, max));
 }
 
 // [lo, hi] with lo <= hi (a single number means [v, v]).
@@ -183,12 +191,11 @@ void ParseModelScenario(const Json& doc, const std::string& source, const std::s
   c->table = std::move(table);
   const std::size_t n = c->table->states().size();
   if (doc.contains("tracked_state")) {
-    const double v = Finite(doc.at("tracked_state"), source, "tracked_state");
-    if (v < 0 || v != std::floor(v) || v >= static_cast<double>(n)) {
+    c->tracked_state = Count(doc.at("tracked_state"), source, "tracked_state", std::int64_t{1} << 53);
+    if (c->tracked_state >= n) {
       ThrowInputError(source, "tracked_state", "must be a state index in 0.." + std::to_string(n - 1),
                       internal::QuoteJson(doc.at("tracked_state")));
     }
-    c->tracked_state = static_cast<std::size_t>(v);
   }
   if (doc.contains("conditioner")) {
     const Json& k = doc.at("conditioner");
@@ -256,8 +263,7 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
     ThrowInputError(source, "name", "is required (a non-empty string)");
   }
   c.name = doc.at("name").get<std::string>();
-  if (doc.contains("scenario") && !doc.at("scenario").is_string()) ThrowInputError(source, "scenario", "must be a string");
-  c.scenario = doc.value("scenario", "lesson");
+  c.scenario = doc.contains("scenario") ? internal::ReadString(doc.at("scenario"), source, "scenario") : "lesson";
   if (c.scenario != "lesson" && c.scenario != "model") {
     ThrowInputError(source, "scenario", "must be \"lesson\" (the built-in loop) or \"model\" (a model file and a gain table)",
                     c.scenario);
@@ -281,21 +287,28 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
   if (lesson) c.nodes = lesson::DefaultLessonNodes();
   if (doc.contains("nodes")) {
     c.nodes.clear();
-    for (std::size_t k = 0; k < doc.at("nodes").size(); ++k) c.nodes.push_back(Finite(doc.at("nodes")[k], source, "nodes"));
+    const Json& nodes = internal::RequireList(doc.at("nodes"), source, "nodes");
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      c.nodes.push_back(Finite(nodes[k], source, "nodes[" + std::to_string(k) + "]"));
+    }
     lesson::ValidateLessonNodes(c.nodes, source + ": nodes");
   }
   if (doc.contains("dt")) c.dt = Finite(doc.at("dt"), source, "dt");
   if (doc.contains("duration")) c.duration = Finite(doc.at("duration"), source, "duration");
   if (!(c.dt > 0.0) || !(c.duration >= c.dt)) ThrowInputError(source, "dt", "need dt > 0 and duration >= dt");
-  c.integrator = doc.value("integrator", "cvode");
+  c.integrator = doc.contains("integrator") ? internal::ReadString(doc.at("integrator"), source, "integrator") : "cvode";
   if (c.integrator != "cvode" && c.integrator != "rk4") ThrowInputError(source, "integrator", "must be cvode or rk4", c.integrator);
-  if (doc.contains("rtol")) c.rtol = Finite(doc.at("rtol"), source, "rtol");
-  if (doc.contains("atol")) c.atol = Finite(doc.at("atol"), source, "atol");
-  if (doc.contains("seed")) {
-    const double s = Finite(doc.at("seed"), source, "seed");
-    if (s < 0 || s != std::floor(s) || s > 9007199254740992.0) ThrowInputError(source, "seed", "must be an integer >= 0");
-    c.seed = static_cast<std::uint64_t>(s);
+  // CVODE's ranges (CvodeOptions::IsValid), checked here so that the file
+  // and the field are named before any run.
+  if (doc.contains("rtol")) {
+    c.rtol = Finite(doc.at("rtol"), source, "rtol");
+    if (!(c.rtol > 0.0 && c.rtol < 1.0)) ThrowInputError(source, "rtol", "must be > 0 and < 1", FormatNumber(c.rtol));
   }
+  if (doc.contains("atol")) {
+    c.atol = Finite(doc.at("atol"), source, "atol");
+    if (!(c.atol > 0.0)) ThrowInputError(source, "atol", "must be > 0", FormatNumber(c.atol));
+  }
+  if (doc.contains("seed")) c.seed = Count(doc.at("seed"), source, "seed", std::int64_t{1} << 53);
   if (doc.contains("recovery_tolerance")) {
     c.recovery_tolerance = Finite(doc.at("recovery_tolerance"), source, "recovery_tolerance");
     if (!(c.recovery_tolerance > 0.0)) ThrowInputError(source, "recovery_tolerance", "must be > 0");
@@ -303,7 +316,16 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
   if (doc.contains("criteria")) {
     const std::vector<std::string>& names = CampaignMetricNames();
     AllowKeys(doc.at("criteria"), std::set<std::string>(names.begin(), names.end()), source, "criteria");
-    for (const auto& [key, value] : doc.at("criteria").items()) c.criteria[key] = Finite(value, source, "criteria." + key);
+    // Upper limits on metrics that are never negative: a negative one would
+    // fail every run.
+    for (const auto& [key, value] : doc.at("criteria").items()) {
+      const double limit = Finite(value, source, "criteria." + key);
+      if (limit < 0.0) {
+        ThrowInputError(source, "criteria." + key, "must be >= 0 (an upper limit on a metric that is never negative)",
+                        FormatNumber(limit));
+      }
+      c.criteria[key] = limit;
+    }
   }
   auto add = [&](CampaignRun run) {
     if (run.kind != "fault" || run.faults.empty() || run.faults[0].kind != CampaignFault::Kind::kControlLimit) {
@@ -316,13 +338,14 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
   Signals first = ParseSignals(Json::object(), c, source, "defaults", RunSeed(c.seed, 1u << 30));
   if (doc.contains("transitions")) {
     const Json& list = doc.at("transitions");
-    if (!list.is_array()) ThrowInputError(source, "transitions", "must be an array");
+    internal::RequireList(list, source, "transitions");
     for (std::size_t k = 0; k < list.size(); ++k) {
       const std::string field = "transitions[" + std::to_string(k) + "]";
       AllowKeys(list[k], {"name", "schedule", "reference", "disturbance"}, source, field);
       CampaignRun run;
       run.kind = "transition";
-      run.name = list[k].value("name", "transition " + std::to_string(k + 1));
+      run.name = list[k].contains("name") ? internal::ReadString(list[k].at("name"), source, field + ".name")
+                                          : "transition " + std::to_string(k + 1);
       const Signals s = ParseSignals(list[k], c, source, field, RunSeed(c.seed, c.runs.size()));
       run.schedule = s.schedule;
       run.reference = s.reference;
@@ -336,8 +359,7 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
     AllowKeys(mc, {"runs", "schedule", "reference", "disturbance", "uncertainty", "sensor_bias", "sensor_noise",
                    "delay_samples", "actuator_tau"},
               source, "monte_carlo");
-    const double n = mc.contains("runs") ? Finite(mc.at("runs"), source, "monte_carlo.runs") : 0.0;
-    if (n < 0 || n != std::floor(n) || n > 1e6) ThrowInputError(source, "monte_carlo.runs", "must be an integer in 0..1e6");
+    const std::size_t n = mc.contains("runs") ? Count(mc.at("runs"), source, "monte_carlo.runs", 1000000) : 0;
     std::pair<double, double> ua{1, 1}, ub{1, 1}, ug{1, 1}, bias{0, 0}, delay{0, 0}, tau{0, 0};
     std::vector<std::pair<double, double>> constants;  // a nonlinear file's, in its order
     if (c.nonlinear != nullptr) constants.assign(c.nonlinear->constant_names.size(), {1.0, 1.0});
@@ -371,7 +393,7 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
       ThrowInputError(source, "monte_carlo.delay_samples", "must be integers in 0..1000");
     }
     if (tau.first < 0.0) ThrowInputError(source, "monte_carlo.actuator_tau", "must be >= 0");
-    for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
+    for (std::size_t k = 0; k < n; ++k) {
       CampaignRun run;
       run.kind = "monte_carlo";
       run.name = "monte carlo " + std::to_string(k + 1);
@@ -401,13 +423,14 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
   }
   if (doc.contains("faults")) {
     const Json& list = doc.at("faults");
-    if (!list.is_array()) ThrowInputError(source, "faults", "must be an array");
+    internal::RequireList(list, source, "faults");
     for (std::size_t k = 0; k < list.size(); ++k) {
       const std::string field = "faults[" + std::to_string(k) + "]";
       AllowKeys(list[k], {"name", "kind", "start", "duration", "value", "state"}, source, field);
-      if (!list[k].contains("kind") || !list[k].at("kind").is_string()) ThrowInputError(source, field + ".kind", "is required");
+      const std::string kind = internal::ReadString(internal::RequireKey(list[k], "kind", source, field), source,
+                                                    field + ".kind");
       CampaignFault f;
-      f.kind = FaultKind(list[k].at("kind").get<std::string>(), source, field + ".kind");
+      f.kind = FaultKind(kind, source, field + ".kind");
       f.start = list[k].contains("start") ? Finite(list[k].at("start"), source, field + ".start") : 0.0;
       f.duration = list[k].contains("duration") ? Finite(list[k].at("duration"), source, field + ".duration")
                                                 : std::numeric_limits<double>::infinity();
@@ -420,9 +443,8 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
         if (!sensor_fault) {
           ThrowInputError(source, field + ".state", "is for the sensor faults position_bias and rate_sensor_stuck only");
         }
-        const double v = Finite(list[k].at("state"), source, field + ".state");
-        if (v < 0 || v != std::floor(v)) ThrowInputError(source, field + ".state", "must be a state index", internal::QuoteJson(list[k].at("state")));
-        f.state = v < static_cast<double>(n_states) ? static_cast<std::size_t>(v) : n_states;
+        f.state = Count(list[k].at("state"), source, field + ".state", std::int64_t{1} << 53);
+        if (f.state > n_states) f.state = n_states;
       }
       if (sensor_fault && f.state >= n_states) {
         ThrowInputError(source, field + ".state",
@@ -431,7 +453,7 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
       }
       CampaignRun run;
       run.kind = "fault";
-      run.name = list[k].value("name", list[k].at("kind").get<std::string>());
+      run.name = list[k].contains("name") ? internal::ReadString(list[k].at("name"), source, field + ".name") : kind;
       run.schedule = first.schedule;
       run.reference = first.reference;
       run.disturbance = first.disturbance;

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <fstream>
 #include <iomanip>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "lpv/core/error.h"
 #include "lpv/core/internal/file_format.h"
+#include "lpv/core/internal/json_keys.h"
+#include "lpv/core/internal/json_values.h"
 #include "lpv/core/text_table.h"
 
 namespace lpv {
@@ -41,6 +44,14 @@ void Judge(const std::map<std::string, double>& criteria, CampaignResult* r) {
   r->passed = r->failures.empty();
 }
 
+namespace {
+
+// Largest run count or index a results document may hold (a double is exact
+// up to 2^53).
+constexpr std::int64_t kMaxRuns = std::int64_t{1} << 53;
+
+}  // namespace
+
 nlohmann::json ResultJson(const CampaignResult& r) {
   nlohmann::json metrics;
   for (const std::string& name : CampaignMetricNames()) metrics[name] = r.metrics.Value(name);
@@ -48,10 +59,12 @@ nlohmann::json ResultJson(const CampaignResult& r) {
           {"passed", r.passed}, {"failures", r.failures}, {"metrics", metrics}};
 }
 
-CampaignResult ResultFromJson(const nlohmann::json& j, const std::string& source) {
+CampaignResult ResultFromJson(const nlohmann::json& j, const std::string& source, const std::string& field) {
   CampaignResult r;
+  internal::RequireObject(j, source, field);
+  r.index = static_cast<std::size_t>(
+      internal::ReadInteger(internal::RequireKey(j, "index", source, field), source, field + ".index", 0, kMaxRuns));
   try {
-    r.index = j.at("index").get<std::size_t>();
     r.name = j.at("name").get<std::string>();
     r.kind = j.at("kind").get<std::string>();
     r.completed = j.at("completed").get<bool>();
@@ -72,7 +85,7 @@ CampaignResult ResultFromJson(const nlohmann::json& j, const std::string& source
     x.fallback_activations = m.at("fallback_activations");
     x.envelope_violations = m.at("envelope_violations");
   } catch (const nlohmann::json::exception& e) {
-    ThrowInputError(source, "runs", std::string("malformed run result: ") + e.what());
+    ThrowInputError(source, field, std::string("malformed run result: ") + e.what());
   }
   return r;
 }
@@ -85,34 +98,65 @@ nlohmann::json ResultsDocument(const Campaign& c, const std::vector<CampaignResu
           {"criteria", c.criteria}, {"shard", {shard, shards}}, {"runs", runs}};
 }
 
+// The pass criteria of a results document: as in a campaign (metric names,
+// numbers >= 0).
+std::map<std::string, double> CriteriaFromJson(const nlohmann::json& j, const std::string& source) {
+  const std::vector<std::string>& names = CampaignMetricNames();
+  internal::RequireObject(j, source, "criteria");
+  internal::RejectUnknownKeys(j, source, "criteria", std::set<std::string>(names.begin(), names.end()));
+  std::map<std::string, double> criteria;
+  for (const auto& [key, value] : j.items()) {
+    const double limit = internal::ReadNumber(value, source, "criteria." + key);
+    if (limit < 0.0) ThrowInputError(source, "criteria." + key, "must be >= 0", FormatNumber(limit));
+    criteria[key] = limit;
+  }
+  return criteria;
+}
+
 MergedResults MergeResults(const std::vector<nlohmann::json>& documents, const std::vector<std::string>& sources) {
   MergedResults m;
-  std::vector<int> seen;
+  std::set<std::size_t> seen;  // not a vector of runs_total flags: runs_total is read from a file
   for (std::size_t d = 0; d < documents.size(); ++d) {
     const nlohmann::json& doc = documents[d];
     const std::string& source = sources[d];
     internal::CheckFileFormat(doc, source, "lpv-campaign-results/1");
-    const std::string name = doc.value("campaign", "");
-    const std::size_t total = doc.value("runs_total", std::size_t{0});
+    const std::string name = doc.contains("campaign") ? internal::ReadString(doc.at("campaign"), source, "campaign") : "";
+    const std::size_t total =
+        doc.contains("runs_total")
+            ? static_cast<std::size_t>(internal::ReadInteger(doc.at("runs_total"), source, "runs_total", 0, kMaxRuns))
+            : 0;
+    const std::map<std::string, double> criteria =
+        doc.contains("criteria") ? CriteriaFromJson(doc.at("criteria"), source) : std::map<std::string, double>{};
     if (d == 0) {
       m.campaign = name;
       m.runs = total;
-      m.criteria = doc.value("criteria", std::map<std::string, double>{});
-      seen.assign(total, 0);
+      m.criteria = criteria;
     } else if (name != m.campaign || total != m.runs) {
       ThrowInputError(source, "campaign", "belongs to another campaign ('" + name + "', " + std::to_string(total) +
                                               " runs) than '" + m.campaign + "'");
     }
-    for (const nlohmann::json& j : doc.at("runs")) {
-      CampaignResult r = ResultFromJson(j, source);
-      if (r.index >= m.runs) ThrowInputError(source, "runs", "run index " + std::to_string(r.index) + " out of range");
-      if (seen[r.index]++ > 0) ThrowInputError(source, "runs", "run " + std::to_string(r.index) + " appears twice");
+    const nlohmann::json& runs = internal::RequireList(internal::RequireKey(doc, "runs", source, ""), source, "runs");
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const std::string field = "runs[" + std::to_string(k) + "]";
+      CampaignResult r = ResultFromJson(runs[k], source, field);
+      if (r.index >= m.runs) {
+        ThrowInputError(source, field + ".index",
+                        "run index out of range (runs_total is " + std::to_string(m.runs) + ")",
+                        std::to_string(r.index));
+      }
+      if (!seen.insert(r.index).second) {
+        ThrowInputError(source, field + ".index", "run " + std::to_string(r.index) + " appears twice");
+      }
       m.results.push_back(std::move(r));
     }
   }
-  for (std::size_t k = 0; k < seen.size(); ++k) {
-    if (seen[k] == 0) ThrowInputError("merge", "runs", "run " + std::to_string(k) + " is missing (a shard was not given)");
+  // The first run index not seen, if any (seen holds indices below m.runs).
+  std::size_t k = 0;
+  for (const std::size_t index : seen) {
+    if (index != k) break;
+    ++k;
   }
+  if (k < m.runs) ThrowInputError("merge", "runs", "run " + std::to_string(k) + " is missing (a shard was not given)");
   std::sort(m.results.begin(), m.results.end(),
             [](const CampaignResult& a, const CampaignResult& b) { return a.index < b.index; });
   return m;

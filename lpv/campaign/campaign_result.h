@@ -52,8 +52,9 @@ struct CampaignResult {
 void Judge(const std::map<std::string, double>& criteria, CampaignResult* result);
 
 nlohmann::json ResultJson(const CampaignResult& result);
-/// Throws InputError (source `source`) for a malformed entry.
-CampaignResult ResultFromJson(const nlohmann::json& j, const std::string& source);
+/// Throws InputError (source `source`, field `field` and below: "runs[3].index")
+/// for a malformed entry.
+CampaignResult ResultFromJson(const nlohmann::json& j, const std::string& source, const std::string& field = "runs");
 
 /// The results document of a campaign (or shard): format
 /// "lpv-campaign-results/1", the campaign's name, run count, the shard,

@@ -1,14 +1,18 @@
-#include "lpv/core/internal/json_text.h"
 #include "lpv/campaign/time_signal.h"
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <optional>
 #include <random>
+#include <set>
 
 #include "lpv/campaign/campaign.h"
 #include "lpv/core/error.h"
+#include "lpv/core/internal/json_keys.h"
+#include "lpv/core/internal/json_text.h"
+#include "lpv/core/internal/json_values.h"
 #include "problems/lesson/lesson_axis.h"
 
 namespace lpv {
@@ -21,9 +25,24 @@ double Number(const nlohmann::json& spec, const char* key, const std::string& so
     if (fallback) return *fallback;
     ThrowInputError(source, field + "." + key, "is required");
   }
-  const nlohmann::json& v = spec.at(key);
-  if (!v.is_number() || !std::isfinite(v.get<double>())) ThrowInputError(source, field + "." + key, "must be a finite number", internal::QuoteJson(v));
-  return v.get<double>();
+  return internal::ReadNumber(spec.at(key), source, field + "." + key);
+}
+
+// The keys of each signal type: any other key (a misspelt "hld") is refused.
+const std::set<std::string>& SignalKeys(const std::string& type) {
+  static const std::map<std::string, std::set<std::string>> keys = {
+      {"constant", {"type", "value"}},
+      {"step", {"type", "at", "from", "to"}},
+      {"ramp", {"type", "from", "to", "start", "rate"}},
+      {"reversal", {"type", "from", "to", "start", "rate", "hold"}},
+      {"sine", {"type", "amplitude", "frequency", "offset", "phase"}},
+      {"noisy", {"type", "center", "amplitude", "rate", "segment", "duration", "seed"}},
+      {"lesson_schedule", {"type"}},
+      {"lesson_reference", {"type"}},
+      {"sum", {"type", "terms"}}};
+  static const std::set<std::string> none;
+  const auto it = keys.find(type);
+  return it == keys.end() ? none : it->second;
 }
 
 // Piecewise-linear interpolation through (times, values), constant outside.
@@ -48,15 +67,13 @@ TimeSignal TimeSignal::Constant(double value) {
 
 TimeSignal TimeSignal::Parse(const nlohmann::json& spec, const std::string& source, const std::string& field,
                              std::uint64_t seed) {
-  if (spec.is_number()) {
-    const double v = spec.get<double>();
-    if (!std::isfinite(v)) ThrowInputError(source, field, "must be finite", internal::QuoteJson(spec));
-    return Constant(v);
-  }
+  if (spec.is_number()) return Constant(internal::ReadNumber(spec, source, field));
   if (!spec.is_object() || !spec.contains("type") || !spec.at("type").is_string()) {
     ThrowInputError(source, field, "a signal is a number or an object with a \"type\"", internal::QuoteJson(spec));
   }
   const std::string type = spec.at("type").get<std::string>();
+  // An unknown type is reported below, by its "type"; a known one's keys first.
+  if (!SignalKeys(type).empty()) internal::RejectUnknownKeys(spec, source, field, SignalKeys(type));
   TimeSignal s;
   auto positive = [&](const char* key) {
     const double v = Number(spec, key, source, field);
@@ -105,11 +122,8 @@ TimeSignal TimeSignal::Parse(const nlohmann::json& spec, const std::string& sour
     const double duration = Number(spec, "duration", source, field, 3600.0);
     std::uint64_t own_seed = seed;  // a 64-bit seed does not survive a round trip through double
     if (spec.contains("seed")) {
-      const double given = Number(spec, "seed", source, field);
-      if (given < 0 || given != std::floor(given) || given > 9007199254740992.0) {
-        ThrowInputError(source, field + ".seed", "must be an integer in 0..2^53", FormatNumber(given));
-      }
-      own_seed = static_cast<std::uint64_t>(given);
+      own_seed = static_cast<std::uint64_t>(internal::ReadInteger(spec.at("seed"), source, field + ".seed", 0,
+                                                                  std::int64_t{1} << 53));
     }
     std::mt19937_64 rng(own_seed);
     std::uniform_real_distribution<double> target(c - a, c + a);
@@ -141,7 +155,8 @@ TimeSignal TimeSignal::Parse(const nlohmann::json& spec, const std::string& sour
     return s;
   }
   if (type == "sum") {
-    if (!spec.contains("terms") || !spec.at("terms").is_array()) ThrowInputError(source, field + ".terms", "must be an array");
+    if (!spec.contains("terms")) ThrowInputError(source, field + ".terms", "missing required key (a list of signals)");
+    internal::RequireList(spec.at("terms"), source, field + ".terms");
     std::vector<TimeSignal> terms;
     for (std::size_t k = 0; k < spec.at("terms").size(); ++k) {
       // Terms draw from seeds far from the other signals' (seed + 1, + 2).

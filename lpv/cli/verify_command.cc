@@ -28,6 +28,7 @@
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
 #include "lpv/core/error.h"
+#include "lpv/core/internal/json_values.h"
 #include "lpv/core/input_file.h"
 #include "lpv/core/sha256.h"
 #include "lpv/model/problem_file.h"
@@ -44,13 +45,22 @@ EvidenceSystem RebuildSystem(const EvidencePackage& package, const std::string& 
   EvidenceSystem system;
   if (package.subject == "lesson") {
     const GainTable table = GainTable::FromJson(package.File("table.json"), dir + "/table.json");
-    const nlohmann::json& data = package.document.at("subject_data");
-    const std::vector<double> nodes = data.at("nodes").get<std::vector<double>>();
+    const std::string path = dir + "/evidence.json";
+    const nlohmann::json& data =
+        internal::RequireObject(internal::RequireKey(package.document, "subject_data", path, ""), path, "subject_data");
+    const nlohmann::json& list =
+        internal::RequireList(internal::RequireKey(data, "nodes", path, "subject_data"), path, "subject_data.nodes");
+    std::vector<double> nodes;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      nodes.push_back(internal::ReadNumber(list[k], path, "subject_data.nodes[" + std::to_string(k) + "]"));
+    }
+    const double rate = internal::ReadNumber(internal::RequireKey(data, "rate", path, "subject_data"), path,
+                                             "subject_data.rate");
     if (table.grid().dims() != 1 || table.grid().axis(0).points != nodes) {
       ThrowInputError(dir, "table.json", "the table's nodes differ from the recorded nodes");
     }
     system.A = lesson::LessonClosedLoop(table);
-    system.parameters = lesson::LessonParameters(data.at("rate").get<double>(), nodes);
+    system.parameters = lesson::LessonParameters(rate, nodes);
     return system;
   }
   if (package.subject == "file" || package.subject == "file+table") {

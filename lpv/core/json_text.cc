@@ -1,5 +1,9 @@
 #include "lpv/core/internal/json_text.h"
 
+#include <set>
+#include <utility>
+#include <vector>
+
 #include "lpv/core/error.h"
 
 namespace lpv::internal {
@@ -42,13 +46,94 @@ std::string StripExceptionPrefix(const std::string& what) {
   return (what.rfind("[json.exception.", 0) == 0 && close != std::string::npos) ? what.substr(close + 2) : what;
 }
 
+// Where the parser is, so that a number overflowing a double and a
+// duplicate key are reported with their field path ("A.affine.rho[1][0]").
+class PathTracker {
+ public:
+  explicit PathTracker(std::string source) : source_(std::move(source)) {}
+
+  template <typename Json>
+  bool OnEvent(nlohmann::json::parse_event_t event, const Json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+        frames_.push_back(Frame{false, 0, "", {}});
+        break;
+      case Event::array_start:
+        frames_.push_back(Frame{true, 0, "", {}});
+        break;
+      case Event::key: {
+        Frame& top = frames_.back();
+        top.key = parsed.template get<std::string>();
+        if (!top.keys.insert(top.key).second) {
+          ThrowInputError(source_, Path(), "duplicate key in a JSON object", "\"" + top.key + "\"");
+        }
+        break;
+      }
+      case Event::value:
+        ElementDone();
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        frames_.pop_back();
+        ElementDone();
+        break;
+    }
+    return true;
+  }
+
+  /// Path of the value being parsed ("A.affine.rho[1][0]").
+  std::string Path() const {
+    std::string path;
+    for (const Frame& f : frames_) {
+      if (f.is_array) {
+        path += "[" + std::to_string(f.index) + "]";
+      } else if (!f.key.empty()) {
+        path += (path.empty() ? "" : ".") + f.key;
+      }
+    }
+    return path;
+  }
+
+ private:
+  struct Frame {
+    bool is_array;
+    std::size_t index;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  void ElementDone() {
+    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
+  }
+  std::string source_;
+  std::vector<Frame> frames_;
+};
+
 template <typename Json>
 Json Parse(const std::string& text, const std::string& source) {
   CheckJsonDepth(text, source);
+  PathTracker tracker(source);
+  typename Json::parser_callback_t callback = [&tracker](int /*depth*/, nlohmann::json::parse_event_t event,
+                                                         Json& parsed) { return tracker.OnEvent(event, parsed); };
   try {
-    return Json::parse(text);
+    return Json::parse(text, callback);
+  } catch (const nlohmann::json::parse_error& e) {
+    ThrowInputError(source, tracker.Path(), "invalid JSON: " + StripExceptionPrefix(e.what()));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // 406: a number literal that overflows a double.
+    const std::string what = e.what();
+    std::string literal;
+    const std::size_t open = what.find("parsing '");
+    if (open != std::string::npos) {
+      literal = what.substr(open + 9);
+      if (!literal.empty() && literal.back() == '\'') literal.pop_back();
+    }
+    ThrowInputError(source, tracker.Path(),
+                    e.id == 406 ? "number is out of the range of a double (not finite)"
+                                : "invalid JSON: " + StripExceptionPrefix(what),
+                    literal);
   } catch (const nlohmann::json::exception& e) {
-    ThrowInputError(source, "", "invalid JSON: " + StripExceptionPrefix(e.what()));
+    ThrowInputError(source, tracker.Path(), "invalid JSON: " + StripExceptionPrefix(e.what()));
   }
 }
 

@@ -26,105 +26,6 @@ using Json = nlohmann::ordered_json;
 constexpr const char* kFormat = "lpv-problem/1";
 
 // ---------------------------------------------------------------------------
-// Path tracking during parsing: knows where the parser is, so that numbers
-// overflowing a double and duplicate keys are reported with their field path.
-// ---------------------------------------------------------------------------
-class PathTracker {
- public:
-  explicit PathTracker(std::string source) : source_(std::move(source)) {}
-
-  bool OnEvent(nlohmann::json::parse_event_t event, const Json& parsed) {
-    using Event = nlohmann::json::parse_event_t;
-    switch (event) {
-      case Event::object_start:
-        frames_.push_back(Frame{false, 0, "", {}});
-        break;
-      case Event::array_start:
-        frames_.push_back(Frame{true, 0, "", {}});
-        break;
-      case Event::key: {
-        Frame& top = frames_.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second) {
-          ThrowInputError(source_, Path(), "duplicate key in a JSON object", "\"" + top.key + "\"");
-        }
-        break;
-      }
-      case Event::value:
-        ElementDone();
-        break;
-      case Event::object_end:
-      case Event::array_end:
-        frames_.pop_back();
-        ElementDone();
-        break;
-    }
-    return true;
-  }
-
-  /// Path of the value being parsed ("A.affine.rho[1][0]").
-  std::string Path() const {
-    std::string path;
-    for (const Frame& f : frames_) {
-      if (f.is_array) {
-        path += "[" + std::to_string(f.index) + "]";
-      } else if (!f.key.empty()) {
-        path += (path.empty() ? "" : ".") + f.key;
-      }
-    }
-    return path;
-  }
-
- private:
-  struct Frame {
-    bool is_array;
-    std::size_t index;
-    std::string key;
-    std::set<std::string> keys;
-  };
-  void ElementDone() {
-    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
-  }
-  std::string source_;
-  std::vector<Frame> frames_;
-};
-
-std::string StripExceptionPrefix(const std::string& what) {
-  // "[json.exception.parse_error.101] parse error at ..." -> "parse error at ..."
-  const std::size_t close = what.find("] ");
-  return (what.rfind("[json.exception.", 0) == 0 && close != std::string::npos)
-             ? what.substr(close + 2)
-             : what;
-}
-
-Json ParseJson(const std::string& text, const std::string& source) {
-  internal::CheckJsonDepth(text, source);
-  PathTracker tracker(source);
-  Json::parser_callback_t callback = [&tracker](int /*depth*/, nlohmann::json::parse_event_t event,
-                                                Json& parsed) {
-    return tracker.OnEvent(event, parsed);
-  };
-  try {
-    return Json::parse(text, callback);
-  } catch (const Json::parse_error& e) {
-    ThrowInputError(source, tracker.Path(), "invalid JSON: " + StripExceptionPrefix(e.what()));
-  } catch (const Json::out_of_range& e) {
-    // 406: a number literal that overflows a double.
-    const std::string what = e.what();
-    std::string literal;
-    const std::size_t open = what.find("parsing '");
-    if (open != std::string::npos) {
-      literal = what.substr(open + 9);
-      if (!literal.empty() && literal.back() == '\'') literal.pop_back();
-    }
-    ThrowInputError(source, tracker.Path(),
-                    e.id == 406 ? "number is out of the range of a double (not finite)"
-                                : "invalid JSON: " + StripExceptionPrefix(what),
-                    literal);
-  }
-}
-
-// ---------------------------------------------------------------------------
 // Field readers.
 // ---------------------------------------------------------------------------
 
@@ -520,7 +421,7 @@ LpvProblem ProblemReader::Read(const Json& doc) {
 }  // namespace
 
 LpvProblem ParseProblem(const std::string& json_text, const std::string& source) {
-  const Json doc = ParseJson(json_text, source);
+  const Json doc = internal::ParseOrderedJsonText(json_text, source);
   return ProblemReader(source).Read(doc);
 }
 

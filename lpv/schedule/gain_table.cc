@@ -14,6 +14,7 @@
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
 #include "lpv/core/internal/json_keys.h"
+#include "lpv/core/internal/json_values.h"
 #include "lpv/model/interpolation.h"
 
 namespace lpv {
@@ -98,11 +99,7 @@ const Json& Array(const Json& object, const char* key, const std::string& source
 
 std::string String(const Json& object, const char* key, const std::string& source,
                    const std::string& field) {
-  const Json& value = Member(object, key, source, field);
-  if (!value.is_string()) {
-    ThrowInputError(source, JoinField(field, key), "expected a string", value.type_name());
-  }
-  return value.get<std::string>();
+  return internal::ReadString(Member(object, key, source, field), source, JoinField(field, key));
 }
 
 // Throws unless `value` is an object whose keys are all in `allowed`
@@ -118,15 +115,7 @@ const Json& Object(const Json& value, const std::string& source, const std::stri
 }
 
 double Number(const Json& value, const std::string& source, const std::string& field) {
-  if (!value.is_number()) {
-    ThrowInputError(source, field, "expected a number", value.type_name());
-  }
-  const double v = value.get<double>();
-  if (std::abs(v) > kMaxInputMagnitude) {
-    ThrowInputError(source, field, "magnitude above " + FormatNumber(kMaxInputMagnitude) + " (change the units)",
-                    FormatNumber(v));
-  }
-  return v;
+  return internal::ReadNumber(value, source, field);
 }
 
 Eigen::VectorXd ReadVector(const Json& object, const char* key, const std::string& source,
@@ -292,15 +281,10 @@ GainTable GainTable::FromJson(const std::string& text, const std::string& source
       document, source, "",
       {"format", "name", "version", "grid", "states", "inputs", "references", "nodes"});
   std::string name = String(document, "name", source, "");
-  const Json& version_json = Member(document, "version", source, "");
-  if (!version_json.is_number_integer()) {
-    ThrowInputError(source, "version", "expected an integer", internal::QuoteJson(version_json));
-  }
-  const auto version_value = version_json.get<std::int64_t>();
-  if (version_value < 1 || version_value > std::numeric_limits<int>::max()) {
-    ThrowInputError(source, "version", "must be an integer in [1, INT_MAX]",
-                    std::to_string(version_value));
-  }
+  // An integer as every loader reads one: 2 and 2.0 (a number with a zero
+  // fraction part, an integer for JSON Schema too), not 2.5 or "2".
+  const std::int64_t version_value = internal::ReadInteger(Member(document, "version", source, ""), source,
+                                                           "version", 1, std::numeric_limits<int>::max());
 
   const Json& grid_json = Array(document, "grid", source, "");
   std::vector<GridAxis> axes;

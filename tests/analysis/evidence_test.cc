@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "lpv/core/build_info.h"
 #include "lpv/core/error.h"
@@ -256,6 +257,79 @@ TEST(EvidenceTest, ForgedPackagesAreNotVerified) {
   doc["polytope_vertices"] = 1;
   std::ofstream(poly + "/evidence.json") << doc.dump(2);
   EXPECT_FALSE(VerifyJson(poly)["verified"].get<bool>());
+}
+
+TEST(EvidenceTest, MalformedDocumentsExitTwoNamingTheField) {
+  // A well-formed package of a scalar model, then evidence.json edited: each
+  // edit is malformed input (exit 2, the file, the field and the value
+  // named), not an internal error (exit 1) and not a package that merely
+  // fails its check (exit 3).
+  const std::string model = ScratchPath("ev_malformed.json");
+  std::ofstream(model) << R"({"format": "lpv-problem/1", "name": "scalar",
+    "parameters": [{"name": "rho", "min": -1, "max": 1}],
+    "A": {"affine": {"1": [[-1]], "rho": [[0.5]]}}})";
+  const std::string dir = FreshDir("ev_malformed");
+  ASSERT_EQ(RunLpv("certify " + model + " --evidence " + dir).status, 0);
+  const std::string text = ReadTextFile(dir + "/evidence.json");
+  const nlohmann::json original = nlohmann::json::parse(text);
+  const auto verify_edited = [&](const std::string& edited) {
+    std::ofstream(dir + "/evidence.json") << edited;
+    const auto r = RunLpv("verify " + dir);
+    std::ofstream(dir + "/evidence.json") << text;
+    return r;
+  };
+  const auto verify_with = [&](const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json doc = original;
+    edit(doc);
+    return verify_edited(doc.dump(2));
+  };
+  struct Case {
+    std::function<void(nlohmann::json&)> edit;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {[](nlohmann::json& d) { d.erase("settings"); }, "evidence.json: settings: missing required key"},
+      {[](nlohmann::json& d) { d["settings"] = 7; }, "evidence.json: settings: expected a JSON object"},
+      {[](nlohmann::json& d) { d["settings"]["max_cells"] = "7"; },
+       "evidence.json: settings.max_cells: expected an integer in 0..9007199254740992, not a string (got \"7\")"},
+      {[](nlohmann::json& d) { d["settings"]["polya_order"] = 1.5; }, "settings.polya_order: expected an integer"},
+      {[](nlohmann::json& d) { d["settings"]["margin_fraction"] = true; },
+       "settings.margin_fraction: expected a number, not a boolean"},
+      {[](nlohmann::json& d) { d["polytope_vertices"] = -1; },
+       "evidence.json: polytope_vertices: expected an integer in 0..2147483647 (got -1)"},
+  };
+  for (const Case& c : cases) {
+    const auto r = verify_with(c.edit);
+    EXPECT_EQ(r.status, 2) << c.expected << "\n" << r.err << r.out;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+  }
+  // A key given twice (nlohmann would keep the last value).
+  const std::size_t open = text.find('{');
+  const auto twice = verify_edited(text.substr(0, open + 1) + "\"polytope_vertices\": 3, " + text.substr(open + 1));
+  EXPECT_EQ(twice.status, 2) << twice.err;
+  EXPECT_NE(
+      twice.err.find("evidence.json: polytope_vertices: duplicate key in a JSON object (got \"polytope_vertices\")"),
+      std::string::npos)
+      << twice.err;
+  // The unedited package still checks out.
+  EXPECT_TRUE(VerifyJson(dir)["verified"].get<bool>());
+  // The lesson's subject_data ({"nodes", "rate"}) is read by type too.
+  const std::string lesson = FreshDir("ev_malformed_lesson");
+  ASSERT_EQ(RunLpv("certify lesson --no-search --quiet --evidence " + lesson).status, 0);
+  const nlohmann::json lesson_doc = nlohmann::json::parse(ReadTextFile(lesson + "/evidence.json"));
+  const std::vector<Case> lesson_cases = {
+      {[](nlohmann::json& d) { d["subject_data"]["nodes"] = "x"; },
+       "evidence.json: subject_data.nodes: expected a JSON list, not a string (got \"x\")"},
+      {[](nlohmann::json& d) { d["subject_data"].erase("rate"); }, "evidence.json: subject_data.rate: missing required key"},
+  };
+  for (const Case& c : lesson_cases) {
+    nlohmann::json doc = lesson_doc;
+    c.edit(doc);
+    std::ofstream(lesson + "/evidence.json") << doc.dump(2);
+    const auto r = RunLpv("verify " + lesson);
+    EXPECT_EQ(r.status, 2) << c.expected << "\n" << r.err << r.out;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+  }
 }
 
 TEST(EvidenceTest, PolytopeRateComesFromTheModel) {

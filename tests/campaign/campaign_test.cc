@@ -7,9 +7,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "lpv/campaign/campaign.h"
 #include "lpv/campaign/campaign_result.h"
@@ -101,6 +105,164 @@ TEST(CampaignTest, MalformedCampaignsNameTheField) {
   json empty = {{"format", "lpv-campaign/1"}, {"name", "none"}};
   EXPECT_NE(error(empty).find("no runs"), std::string::npos);
   EXPECT_THROW(ParseCampaign("{", "broken"), InputError);
+}
+
+// The message of the InputError that parsing `text` throws ("no error" when
+// it is accepted; another exception fails the test).
+std::string ErrorOfText(const std::string& text) {
+  try {
+    ParseCampaign(text, "bad.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(CampaignTest, WrongTypesAndRangesNameTheFieldAndTheValue) {
+  const auto error = [](const std::function<void(json&)>& edit) {
+    json d = Small();
+    edit(d);
+    return ErrorOfText(d.dump());
+  };
+  struct Case {
+    std::function<void(json&)> edit;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      // Wrong types: nlohmann's type_error.302 / 305 before (exit status 1).
+      {[](json& d) { d["integrator"] = 4; }, "bad.json: integrator: expected a string, not a number (got 4)"},
+      {[](json& d) { d["transitions"][0]["name"] = 5; },
+       "bad.json: transitions[0].name: expected a string, not a number (got 5)"},
+      {[](json& d) { d["faults"] = json::array({{{"kind", "latency"}, {"name", 5}}}); },
+       "bad.json: faults[0].name: expected a string, not a number (got 5)"},
+      {[](json& d) { d["nodes"] = 5; }, "bad.json: nodes: expected a JSON list, not a number (got 5)"},
+      {[](json& d) { d["nodes"] = "0,1"; }, "bad.json: nodes: expected a JSON list, not a string (got \"0,1\")"},
+      {[](json& d) { d["nodes"] = {0.0, "1"}; }, "bad.json: nodes[1]: expected a number, not a string"},
+      {[](json& d) { d["scenario"] = 1; }, "bad.json: scenario: expected a string, not a number (got 1)"},
+      {[](json& d) { d["faults"][0]["kind"] = 3; }, "bad.json: faults[0].kind: expected a string"},
+      {[](json& d) { d["faults"][0].erase("kind"); }, "bad.json: faults[0].kind: missing required key"},
+      {[](json& d) { d["seed"] = -1; }, "bad.json: seed: expected an integer in 0..9007199254740992 (got -1)"},
+      {[](json& d) { d["monte_carlo"]["runs"] = 2.5; }, "bad.json: monte_carlo.runs: expected an integer in 0..1000000"},
+      // The magnitude limit of every loader (lpv/core/input_limits.h).
+      {[](json& d) { d["duration"] = 1e300; }, "bad.json: duration: magnitude above 1e+100 (change the units) (got 1e+300)"},
+      {[](json& d) { d["transitions"][0]["reference"]["to"] = -1e101; },
+       "bad.json: transitions[0].reference.to: magnitude above 1e+100"},
+      {[](json& d) { d["monte_carlo"]["sensor_bias"] = {0.0, 1e200}; },
+       "bad.json: monte_carlo.sensor_bias[1]: magnitude above 1e+100"},
+      // Ranges: a negative upper limit fails every run; CVODE's tolerances.
+      {[](json& d) { d["criteria"]["peak_control"] = -1; },
+       "bad.json: criteria.peak_control: must be >= 0 (an upper limit on a metric that is never negative) (got -1)"},
+      {[](json& d) { d["rtol"] = -1e-6; }, "bad.json: rtol: must be > 0 and < 1 (got -1e-06)"},
+      {[](json& d) { d["rtol"] = 1; }, "bad.json: rtol: must be > 0 and < 1 (got 1)"},
+      {[](json& d) { d["atol"] = -1; }, "bad.json: atol: must be > 0 (got -1)"},
+      // Unknown keys of a time signal: a misspelt "hold" was dropped.
+      {[](json& d) {
+         d["transitions"][0]["schedule"] = {{"type", "reversal"}, {"from", 0}, {"to", 1}, {"start", 0.5},
+                                            {"rate", 0.9}, {"hld", 1}};
+       },
+       "bad.json: transitions[0].schedule.hld: unknown key (allowed: from, hold, rate, start, to, type) (got \"hld\")"},
+      {[](json& d) { d["transitions"][0]["reference"]["value"] = 1; },
+       "bad.json: transitions[0].reference.value: unknown key (allowed: at, from, to, type)"},
+      {[](json& d) {
+         d["transitions"][0]["disturbance"] = {{"type", "sum"}, {"terms", {{{"type", "constant"}, {"valu", 1}}}}};
+       },
+       "bad.json: transitions[0].disturbance.terms[0].valu: unknown key (allowed: type, value)"},
+      {[](json& d) { d["transitions"][0]["disturbance"] = {{"type", "sum"}, {"terms", 1}}; },
+       "bad.json: transitions[0].disturbance.terms: expected a JSON list"},
+      // The other campaign objects list their keys too.
+      {[](json& d) { d["monte_carlo"]["count"] = 3; }, "bad.json: monte_carlo.count: unknown key (allowed: actuator_tau,"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = error(c.edit);
+    EXPECT_NE(message.find(c.expected), std::string::npos) << "expected: " << c.expected << "\n     got: " << message;
+  }
+  // Integral doubles are integers; zero limits and tolerances inside CVODE's
+  // range load.
+  EXPECT_EQ(error([](json& d) { d["seed"] = 9.0; d["monte_carlo"]["runs"] = 2.0; }), "no error");
+  EXPECT_EQ(error([](json& d) { d["criteria"]["peak_control"] = 0; d["rtol"] = 1e-6; d["atol"] = 1e-9; }),
+            "no error");
+  // A key given twice (the last one was kept).
+  const std::string text = Small().dump();
+  const std::size_t open = text.find('{');
+  EXPECT_NE(ErrorOfText(text.substr(0, open + 1) + "\"duration\": 1000," + text.substr(open + 1))
+                .find("bad.json: duration: duplicate key in a JSON object (got \"duration\")"),
+            std::string::npos);
+  // Through the CLI: exit status 2, the file and the field named.
+  const std::string file = testing_support::ScratchPath("bad_integrator.json");
+  testing_support::WriteTextFile(
+      file, R"({"format":"lpv-campaign/1","name":"m","integrator":4,"transitions":[{}]})");
+  for (const char* command : {"validate ", "campaign "}) {
+    const auto r = testing_support::RunLpv(command + file);
+    EXPECT_EQ(r.status, 2) << command << r.err;
+    EXPECT_NE(r.err.find(file + ": integrator: expected a string, not a number (got 4)"), std::string::npos) << r.err;
+  }
+}
+
+TEST(CampaignTest, EveryTimeSignalOfTheRepositoryHasOnlyKnownKeys) {
+  // Unknown keys of signal objects are refused now: every campaign under
+  // problems/ still loads.
+  int campaigns = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(LPV_SOURCE_DIR) + "/problems")) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string text = testing_support::ReadTextFile(entry.path().string());
+    if (text.find("\"lpv-campaign/1\"") == std::string::npos) continue;
+    ++campaigns;
+    EXPECT_NO_THROW(LoadCampaign(entry.path().string())) << entry.path();
+  }
+  EXPECT_GE(campaigns, 3);
+}
+
+TEST(CampaignTest, MalformedResultsAreInputErrorsNamingTheField) {
+  const json good = {{"format", "lpv-campaign-results/1"}, {"campaign", "m"}, {"runs_total", 0},
+                     {"criteria", json::object()}, {"runs", json::array()}};
+  const auto error = [&](const std::function<void(json&)>& edit) {
+    json d = good;
+    edit(d);
+    try {
+      MergeResults({d}, {"results.json"});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error([](json&) {}), "no error");
+  struct Case {
+    std::function<void(json&)> edit;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {[](json& d) { d.erase("runs"); }, "results.json: runs: missing required key"},  // out_of_range.403
+      {[](json& d) { d["runs"] = 1; }, "results.json: runs: expected a JSON list, not a number (got 1)"},
+      {[](json& d) { d["campaign"] = 5; }, "results.json: campaign: expected a string, not a number (got 5)"},
+      {[](json& d) { d["runs_total"] = -1; },  // "cannot create std::vector larger than max_size()"
+       "results.json: runs_total: expected an integer in 0..9007199254740992 (got -1)"},
+      {[](json& d) { d["runs_total"] = "2"; },
+       "results.json: runs_total: expected an integer in 0..9007199254740992, not a string (got \"2\")"},
+      {[](json& d) { d["criteria"] = {{"foo", "x"}}; }, "results.json: criteria.foo: unknown key (allowed: "},
+      {[](json& d) { d["criteria"] = {{"rms_error", "x"}}; },
+       "results.json: criteria.rms_error: expected a number, not a string (got \"x\")"},
+      {[](json& d) { d["criteria"] = 1; }, "results.json: criteria: expected a JSON object"},
+      {[](json& d) { d["runs"] = json::array({{{"index", -1}}}); },
+       "results.json: runs[0].index: expected an integer in 0..9007199254740992 (got -1)"},
+      {[](json& d) { d["runs"] = json::array({1}); }, "results.json: runs[0]: expected a JSON object"},
+      // No flag per run is allocated: a huge count is a missing run.
+      {[](json& d) { d["runs_total"] = 1e15; }, "merge: runs: run 0 is missing (a shard was not given)"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = error(c.edit);
+    EXPECT_NE(message.find(c.expected), std::string::npos) << "expected: " << c.expected << "\n     got: " << message;
+  }
+  // Through the CLI: exit status 2 (a missing "runs" was exit 1).
+  const std::string file = testing_support::ScratchPath("results_without_runs.json");
+  testing_support::WriteTextFile(file, R"({"format": "lpv-campaign-results/1", "campaign": "m", "runs_total": 0})");
+  auto r = testing_support::RunLpv("campaign merge " + file);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(file + ": runs: missing required key"), std::string::npos) << r.err;
+  testing_support::WriteTextFile(
+      file, R"({"format": "lpv-campaign-results/1", "campaign": "m", "runs_total": 0, "runs": [], "runs": []})");
+  r = testing_support::RunLpv("campaign merge " + file);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(file + ": runs: duplicate key in a JSON object (got \"runs\")"), std::string::npos) << r.err;
 }
 
 TEST(CampaignTest, SignalsKeepTheirRatesAndSeeds) {

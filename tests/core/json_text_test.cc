@@ -15,6 +15,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -68,6 +69,37 @@ TEST(JsonTextTest, EveryLoaderRefusesADeepDocument) {
   expect_refused([&] { ParseNonlinearProblem(deep, "deep.json"); }, "nonlinear plant");
   EXPECT_FALSE(IsNonlinearProblemText(deep));
   expect_refused([&] { internal::ParseJsonText(deep, "deep.json"); }, "results");
+}
+
+TEST(JsonTextTest, EveryLoaderRefusesDuplicateKeysNamingThePath) {
+  // RFC 8259 leaves a repeated key's meaning open and nlohmann keeps the last
+  // value: only lpv-problem/1 refused them. Every loader reads its text
+  // through ParseJsonText / ParseOrderedJsonText, which refuse them with the
+  // same message, naming the path.
+  auto expect_refused = [](const std::function<void()>& load, const std::string& expected, const char* what) {
+    try {
+      load();
+      ADD_FAILURE() << what << ": no exception";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << what << ": " << e.what();
+    }
+  };
+  expect_refused([] { ParseProblem(R"({"format": "lpv-problem/1", "A": [[-1]], "A": [[-2]]})", "p.json"); },
+                 "p.json: A: duplicate key in a JSON object (got \"A\")", "problem");
+  expect_refused([] { GainTable::FromJson(R"({"format": "lpv-gain-table/1", "grid": [{"name": "a", "name": "b"}]})",
+                                          "t.json"); },
+                 "t.json: grid[0].name: duplicate key in a JSON object (got \"name\")", "gain table");
+  expect_refused([] { ParseCampaign(R"({"format": "lpv-campaign/1", "name": "a", "name": "b"})", "c.json", "."); },
+                 "c.json: name: duplicate key in a JSON object (got \"name\")", "campaign");
+  expect_refused([] { ParseNonlinearProblem(R"({"format": "lpv-nonlinear/1", "states": ["x"], "states": ["y"]})",
+                                            "n.json"); },
+                 "n.json: states: duplicate key in a JSON object (got \"states\")", "nonlinear plant");
+  expect_refused([] { internal::ParseJsonText(R"({"runs": [{"index": 0, "index": 1}]})", "r.json"); },
+                 "r.json: runs[0].index: duplicate key in a JSON object (got \"index\")", "results / evidence");
+  expect_refused([] { internal::ParseJsonText(R"({"a": [1, {"b": 1e999}]})", "r.json"); },
+                 "r.json: a[1].b: number is out of the range of a double (not finite) (got 1e999)", "overflow");
+  // Equal keys in different objects are not duplicates.
+  EXPECT_NO_THROW(internal::ParseJsonText(R"({"a": {"k": 1}, "b": {"k": 2}, "c": [{"k": 1}, {"k": 2}]})", "r.json"));
 }
 
 TEST(JsonTextTest, MessagesQuoteABoundedPartOfAValue) {

@@ -179,8 +179,7 @@ def gain_table_schema():
             "format": {"const": "lpv-gain-table/1"},
             "name": {"type": "string"},
             "version": {"type": "integer", "minimum": 1, "maximum": 2147483647,
-                        "$comment": "The loader also refuses 1.0 (a JSON number with a fraction part); JSON Schema "
-                                    "counts it as an integer."},
+                        "$comment": "An integer as every loader reads one: 1 and 1.0, not 1.5."},
             "grid": {"type": "array", "minItems": 1, "maxItems": 8, "items": {
                 "type": "object", "additionalProperties": False, "required": ["name", "unit", "points"],
                 "properties": {"name": {"type": "string", "minLength": 1}, "unit": {"type": "string"},
@@ -222,13 +221,12 @@ FAULTS = ["schedule_dropout", "schedule_stuck", "position_bias", "rate_sensor_st
 
 def signal_def():
     f = {"$ref": "#/$defs/finite"}
-    pos = {"type": "number", "exclusiveMinimum": 0}
+    pos = num(exclusiveMinimum=0)
     def kind(t, required, props):
         return {"if": {"properties": {"type": {"const": t}}},
-                "then": {"required": required, "properties": props}}
+                "then": {"required": required, "properties": {"type": True, **props}, "additionalProperties": False}}
     return {
-        "$comment": "A number (a constant) or an object with a \"type\". Other keys of a signal object are ignored "
-                    "by the loader.",
+        "$comment": "A number (a constant) or an object with a \"type\" and only the keys of that type.",
         "anyOf": [
             f,
             {"type": "object", "required": ["type"],
@@ -239,14 +237,21 @@ def signal_def():
                  kind("step", ["at", "to"], {"at": f, "from": f, "to": f}),
                  kind("ramp", ["from", "to", "start", "rate"], {"from": f, "to": f, "start": f, "rate": pos}),
                  kind("reversal", ["from", "to", "start", "rate"],
-                      {"from": f, "to": f, "start": f, "rate": pos, "hold": {"type": "number", "minimum": 0}}),
+                      {"from": f, "to": f, "start": f, "rate": pos, "hold": num(minimum=0)}),
                  kind("sine", ["amplitude", "frequency"], {"amplitude": f, "frequency": f, "offset": f, "phase": f}),
                  kind("noisy", ["center", "amplitude", "rate", "segment"],
-                      {"center": f, "amplitude": {"type": "number", "minimum": 0}, "rate": pos, "segment": pos,
+                      {"center": f, "amplitude": num(minimum=0), "rate": pos, "segment": pos,
                        "duration": f, "seed": {"type": "integer", "minimum": 0, "maximum": 9007199254740992}}),
+                 kind("lesson_schedule", [], {}),
+                 kind("lesson_reference", [], {}),
                  kind("sum", ["terms"], {"terms": {"type": "array", "items": {"$ref": "#/$defs/signal"}}}),
              ]},
         ]}
+
+
+def criteria_def():
+    return {"type": "object", "propertyNames": {"enum": METRICS}, "additionalProperties": num(minimum=0),
+            "$comment": "upper limits on metrics that are never negative"}
 
 
 def campaign_schema():
@@ -278,17 +283,18 @@ def campaign_schema():
             "model": {"type": "string", "minLength": 1},
             "table": {"type": "string", "minLength": 1},
             "tracked_state": {"type": "integer", "minimum": 0},
-            "control_limit": {"type": "number", "exclusiveMinimum": 0},
+            "control_limit": num(exclusiveMinimum=0),
             "conditioner": {"type": "object", "additionalProperties": False,
-                            "properties": {"tau": {"type": "number", "exclusiveMinimum": 0},
-                                           "rate_limit": {"type": "number", "exclusiveMinimum": 0}}},
-            "dt": {"type": "number", "exclusiveMinimum": 0},
-            "duration": {"type": "number", "exclusiveMinimum": 0},
+                            "properties": {"tau": num(exclusiveMinimum=0),
+                                           "rate_limit": num(exclusiveMinimum=0)}},
+            "dt": num(exclusiveMinimum=0),
+            "duration": num(exclusiveMinimum=0),
             "integrator": {"enum": ["cvode", "rk4"]},
-            "rtol": f, "atol": f,
+            "rtol": num(exclusiveMinimum=0, exclusiveMaximum=1, **{"$comment": "CVODE's range"}),
+            "atol": num(exclusiveMinimum=0),
             "seed": {"type": "integer", "minimum": 0, "maximum": 9007199254740992},
-            "recovery_tolerance": {"type": "number", "exclusiveMinimum": 0},
-            "criteria": {"type": "object", "propertyNames": {"enum": METRICS}, "additionalProperties": f},
+            "recovery_tolerance": num(exclusiveMinimum=0),
+            "criteria": {"$ref": "#/$defs/criteria"},
             "transitions": {"type": "array", "items": {
                 "type": "object", "additionalProperties": False,
                 "properties": {"name": {"type": "string"}, **run_keys}}},
@@ -297,13 +303,13 @@ def campaign_schema():
                 **run_keys,
                 "uncertainty": {"type": "object", "additionalProperties": rng},
                 "sensor_bias": rng,
-                "sensor_noise": {"type": "number", "minimum": 0},
+                "sensor_noise": num(minimum=0),
                 "delay_samples": {"anyOf": [{"type": "integer", "minimum": 0, "maximum": 1000},
                                             {"type": "array", "minItems": 2, "maxItems": 2,
                                              "items": {"type": "integer", "minimum": 0, "maximum": 1000}}]},
-                "actuator_tau": {"anyOf": [{"type": "number", "minimum": 0},
+                "actuator_tau": {"anyOf": [num(minimum=0),
                                            {"type": "array", "minItems": 2, "maxItems": 2,
-                                            "items": {"type": "number", "minimum": 0}}]}}},
+                                            "items": num(minimum=0)}]}}},
             "faults": {"type": "array", "items": {"$ref": "#/$defs/fault"}},
         },
         "allOf": [
@@ -333,19 +339,18 @@ def campaign_schema():
                      "monte_carlo": {"properties": {"schedule": schedule_model}}}}},
         ],
         "$defs": {
-            "finite": {"type": "number",
-                       "$comment": "finite (JSON has no NaN or infinity); the campaign loader applies no magnitude "
-                                   "limit"},
-            "range": {"anyOf": [{"type": "number"},
-                                {"type": "array", "minItems": 2, "maxItems": 2, "items": {"type": "number"}}],
+            "finite": num(**{"$comment": "magnitude at most 1e100 (lpv/core/input_limits.h), as in every loader"}),
+            "range": {"anyOf": [f,
+                                {"type": "array", "minItems": 2, "maxItems": 2, "items": f}],
                       "$comment": "v (meaning [v, v]) or [lo, hi] with lo <= hi (checked by the loader)"},
             "positiveRange": {"anyOf": [{"type": "number", "exclusiveMinimum": 0},
                                         {"type": "array", "items": {"type": "number", "exclusiveMinimum": 0}}]},
+            "criteria": criteria_def(),
             "signal": signal_def(),
             "fault": {
                 "type": "object", "additionalProperties": False, "required": ["kind"],
                 "properties": {"name": {"type": "string"}, "kind": {"enum": FAULTS},
-                               "start": {"type": "number", "minimum": 0}, "duration": {"type": "number", "minimum": 0},
+                               "start": num(minimum=0), "duration": num(minimum=0),
                                "value": f, "state": {"type": "integer", "minimum": 0}},
                 "allOf": [
                     {"$comment": "state: sensor faults only",
@@ -377,7 +382,7 @@ def results_schema():
             "format": {"const": "lpv-campaign-results/1"},
             "campaign": {"type": "string"},
             "runs_total": {"type": "integer", "minimum": 0},
-            "criteria": {"type": "object", "additionalProperties": {"type": "number"}},
+            "criteria": criteria_def(),
             "shard": {"type": "array", "minItems": 2, "maxItems": 2, "items": {"type": "integer", "minimum": 0}},
             "runs": {"type": "array", "items": {
                 "type": "object",

@@ -34,12 +34,8 @@ run it with /usr/bin/python3). Checks, in a few seconds:
      are enumerated over the row lengths).
 
 Strict JSON parsing means what every lpv loader does: NaN and Infinity are
-not JSON, and lpv-problem/1 refuses duplicate keys (the other loaders keep
-the last value, as Python's json does). A schema cannot say either.
-
-Malformed input that a loader refuses with exit status 1 ("internal error")
-instead of 2 is not sampled here: docs/formats.md lists it under "Known
-deviations from this contract".
+not JSON, and duplicate keys are refused (Python's json keeps the last
+value). A schema cannot say either.
 """
 
 import concurrent.futures
@@ -136,8 +132,8 @@ class Schemas:
                 return [f"format {fmt!r} has no schema in docs/schemas/"], fmt
         validator = self.validators[fmt]
         found = []
-        if duplicates and fmt == "lpv-problem/1":
-            found.append("duplicate keys (lpv-problem/1 refuses them)")
+        if duplicates:
+            found.append("duplicate keys (every lpv loader refuses them)")
         for e in sorted(validator.iter_errors(doc), key=lambda e: list(e.absolute_path)):
             where = "/".join(str(p) for p in e.absolute_path) or "(document)"
             found.append(f"{where}: {e.message[:160]}")
@@ -366,11 +362,12 @@ def file_samples():
     both("table_u_trim_above_1e100", modified(T, setter("nodes", 0, "u_trim", [1e101])))
     both("table_empty_state_name", modified(T, setter("states", 0, "name", "")))
     both("table_wrong_format", modified(T, setter("format", "lpv-gain-table/2")))
+    both("table_version_fractional", modified(T, setter("version", 1.5)))
+    both("table_duplicate_key", dump(T).replace('"version": 1,', '"version": 1, "version": 2,', 1))
     # K must be inputs x states, one node per grid point: sizes across fields.
     loader_only("table_K_wrong_size", modified(T, setter("nodes", 0, "K", [[1, 1, 1]])))
     loader_only("table_node_count", modified(T, lambda d: d["nodes"].pop()))
     loader_only("table_points_not_increasing", modified(T, setter("grid", 0, "points", [1, 0])))
-    loader_only("table_version_1_point_0", modified(T, setter("version", 1.0)))  # JSON Schema: 1.0 is an integer
     loader_only("table_duplicate_state_names", modified(T, setter("states", 1, "name", "x")))
 
     # lpv-campaign/1 (lesson scenario)
@@ -410,6 +407,24 @@ def file_samples():
     both("campaign_sensor_state_of_the_lesson", modified(C, setter("faults", [{"kind": "position_bias", "state": 2}])))
     both("campaign_one_lesson_node", modified(C, setter("nodes", [0.5])))
     both("campaign_lesson_with_model_key", modified(C, setter("model", "plant.json")))
+    # Wrong types (were exit status 1), the magnitude limit, ranges, signal keys, duplicate keys.
+    both("campaign_integrator_not_string", modified(C, setter("integrator", 4)))
+    both("campaign_transition_name_not_string", modified(C, setter("transitions", 0, "name", 5)))
+    both("campaign_fault_name_not_string", modified(C, setter("faults", 0, "name", 5)))
+    both("campaign_nodes_number", modified(C, setter("nodes", 5)))
+    both("campaign_nodes_string", modified(C, setter("nodes", "0,1")))
+    both("campaign_duration_above_1e100", modified(C, setter("duration", 1e300)))
+    both("campaign_signal_value_above_1e100", modified(C, setter("transitions", 0, "schedule", "to", 1e101)))
+    both("campaign_overflowing_literal", dump(C).replace('"duration": 1,', '"duration": 1e999,', 1))
+    both("campaign_negative_criterion", modified(C, setter("criteria", {"peak_error": -1})))
+    both("campaign_negative_rtol", modified(C, setter("rtol", -1e-6)))
+    both("campaign_rtol_1", modified(C, setter("rtol", 1)))
+    both("campaign_negative_atol", modified(C, setter("atol", -1e-9)))
+    both("campaign_unknown_signal_key", modified(C, setter("transitions", 0, "schedule", {
+        "type": "reversal", "from": 0, "to": 1, "start": 0.2, "rate": 0.9, "hld": 1})))
+    both("campaign_unknown_lesson_signal_key", modified(C, setter("transitions", 0, "schedule", {
+        "type": "lesson_schedule", "scale": 2})))
+    both("campaign_duplicate_key", dump(C).replace('"duration": 1,', '"duration": 1, "duration": 2,', 1))
     # lpv-campaign/1 (model scenario: plant.json and plant_table.json next to it)
     both("campaign_model_without_table", modified(M, deleter("table")))
     both("campaign_model_with_nodes", modified(M, setter("nodes", [0, 1])))
@@ -454,6 +469,7 @@ def file_samples():
     both("nonlinear_expression_with_comma", modified(N, setter("f", 1, "-k * x, v")))
     both("nonlinear_name_not_string", modified(N, setter("name", 1)))
     both("nonlinear_reference_not_object", modified(N, setter("reference", "x")))
+    both("nonlinear_duplicate_key", dump(N).replace('"c": 0.4', '"c": 0.4, "c": 0.5', 1))
     # Expressions parsed against the names, f(0, rho) = 0, names across lists.
     loader_only("nonlinear_expression_unknown_name", modified(N, setter("f", 1, "-q * x")))
     loader_only("nonlinear_expression_unknown_function", modified(N, setter("f", 1, "-tan(x)")))
@@ -485,6 +501,14 @@ def evidence_samples(document):
     both("evidence_time_scale_not_number", modified(E, setter("result", "scaling", "time_scale", "4")), 2)
     both("evidence_negative_exponent", modified(E, setter("result", "certificate", "basis", [[-1]])), 3)
     both("evidence_max_cells_0", modified(E, setter("settings", "max_cells", 0)), 3)
+    # Wrong types and missing keys (were exit status 1 or, for -1, 3).
+    both("evidence_missing_settings", modified(E, deleter("settings")), 2)
+    both("evidence_max_cells_string", modified(E, setter("settings", "max_cells", "7")), 2)
+    both("evidence_negative_polytope_vertices", modified(E, setter("polytope_vertices", -1)), 2)
+    s.append(("evidence_duplicate_key",
+              ("evidence.json", dump(E).replace('"format": "lpv-evidence/1",',
+                                                '"format": "lpv-evidence/1", "format": "lpv-evidence/1",', 1)),
+              2, "both"))
     both("evidence_uppercase_digest",
          modified(E, lambda d: d["files"][0].update(sha256=d["files"][0]["sha256"].upper())), 3)
     # The checksums and the certificate itself are lpv verify's to check.
@@ -501,6 +525,16 @@ def results_samples(document):
     s.append(("results_metric_null", dump(modified(R, setter("runs", 0, "metrics", "rms_error", None))), "both"))
     s.append(("results_passed_not_boolean", dump(modified(R, setter("runs", 0, "passed", 1))), "both"))
     s.append(("results_wrong_format", dump(modified(R, setter("format", "lpv-campaign/1"))), "both"))
+    # Were exit status 1 ("out_of_range.403", "type_error", "cannot create std::vector larger than max_size()").
+    s.append(("results_missing_runs", dump(modified(R, deleter("runs"))), "both"))
+    s.append(("results_campaign_not_string", dump(modified(R, setter("campaign", 5))), "both"))
+    s.append(("results_negative_runs_total", dump(modified(R, setter("runs_total", -1))), "both"))
+    s.append(("results_runs_total_string", dump(modified(R, setter("runs_total", "2"))), "both"))
+    s.append(("results_unknown_criterion", dump(modified(R, setter("criteria", {"foo": "x"}))), "both"))
+    s.append(("results_criterion_not_number", dump(modified(R, setter("criteria", {"rms_error": "x"}))), "both"))
+    s.append(("results_duplicate_key",
+              dump(R).replace('"format": "lpv-campaign-results/1",',
+                              '"format": "lpv-campaign-results/1", "format": "lpv-campaign-results/1",', 1), "both"))
     # Each run exactly once: indices across entries.
     s.append(("results_run_twice", dump(modified(R, setter("runs", 1, "index", 0))), "loader"))
     return s

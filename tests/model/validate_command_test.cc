@@ -77,6 +77,47 @@ TEST(ValidateCommandTest, BadFileExitsTwoNamingTheField) {
   EXPECT_EQ(r.out, "");
 }
 
+TEST(ValidateCommandTest, OverflowingNumbersAndDuplicateKeysNameTheFieldInEveryFormat) {
+  // validate reads the format tag before it picks a loader: that first
+  // reading names the field too (it said only "invalid JSON: number
+  // overflow parsing '1e999'"), whatever the format.
+  struct Case {
+    const char* text;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {R"({"format": "lpv-problem/1", "A": [[-1, 1e999]]})",
+       ": A[0][1]: number is out of the range of a double (not finite) (got 1e999)"},
+      {R"({"format": "lpv-campaign/1", "name": "m", "duration": -1e999, "transitions": [{}]})",
+       ": duration: number is out of the range of a double (not finite) (got -1e999)"},
+      {R"({"format": "lpv-gain-table/1", "name": "t", "name": "u"})",
+       ": name: duplicate key in a JSON object (got \"name\")"},
+      {R"({"format": "lpv-nonlinear/1", "constants": {"c": 1, "c": 2}})",
+       ": constants.c: duplicate key in a JSON object (got \"c\")"},
+  };
+  const std::string path = TempPath("overflow.json");
+  for (const Case& c : cases) {
+    {
+      std::ofstream out(path);
+      out << c.text;
+    }
+    const RunResult r = RunValidate(Quoted(path));
+    EXPECT_EQ(r.status, 2) << c.text;
+    EXPECT_THAT(r.err, HasSubstr(path + c.expected));
+  }
+}
+
+TEST(ValidateCommandTest, CampaignNumbersHaveTheMagnitudeLimitOfEveryLoader) {
+  const std::string path = TempPath("campaign_1e300.json");
+  {
+    std::ofstream out(path);
+    out << R"({"format": "lpv-campaign/1", "name": "m", "duration": 1e300, "transitions": [{}]})";
+  }
+  const RunResult r = RunValidate(Quoted(path));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr(path + ": duration: magnitude above 1e+100 (change the units) (got 1e+300)"));
+}
+
 TEST(ValidateCommandTest, DirectoryExitsTwoSayingItIsNotARegularFile) {
   const std::string dir = std::string(LPV_SOURCE_DIR) + "/problems";
   const RunResult r = RunValidate(Quoted(dir));

@@ -256,6 +256,39 @@ TEST(GainTableTest, MalformedJsonNamesTheField) {
               AllOf(HasSubstr("table.json"), HasSubstr("nodes[4].Kr"), HasSubstr("got 2x1")));
 }
 
+TEST(GainTableTest, VersionIsAnIntegerAsEveryLoaderReadsOne) {
+  // 2.0 is an integer (as for the campaign's seed and JSON Schema's
+  // "integer"); 2.5 and "2" are not.
+  const std::string text = [] {
+    nlohmann::json d = nlohmann::json::parse(TableParts().Build().ToJson());
+    d["version"] = 2.0;
+    return d.dump();
+  }();
+  ASSERT_NE(text.find("\"version\":2.0"), std::string::npos) << text;
+  EXPECT_EQ(ErrorOf([&] { EXPECT_EQ(GainTable::FromJson(text, "table.json").version(), 2); }), "<no error>");
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["version"] = 2.5; }),
+              HasSubstr("table.json: version: expected an integer in 1..2147483647 (got 2.5)"));
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["version"] = "2"; }),
+              HasSubstr("table.json: version: expected an integer in 1..2147483647, not a string (got \"2\")"));
+  EXPECT_THAT(ErrorAfterEdit([](nlohmann::json& d) { d["version"] = 3e9; }),
+              HasSubstr("table.json: version: expected an integer in 1..2147483647 (got 3000000000.0)"));
+}
+
+TEST(GainTableTest, DuplicateKeysAreRefused) {
+  // nlohmann keeps the last of two equal keys: the first value would be
+  // dropped without a word.
+  const std::string text = TableParts().Build().ToJson();
+  const std::size_t node = text.find("\"K\":");
+  ASSERT_NE(node, std::string::npos);
+  const std::string twice = text.substr(0, node) + "\"K\": [[9, 9]], " + text.substr(node);
+  EXPECT_THAT(ErrorOf([&] { GainTable::FromJson(twice, "table.json"); }),
+              HasSubstr("table.json: nodes[0].K: duplicate key in a JSON object (got \"K\")"));
+  const std::size_t open = text.find('{');
+  EXPECT_THAT(ErrorOf([&] { GainTable::FromJson(text.substr(0, open + 1) + "\"version\": 7," + text.substr(open + 1),
+                                                "table.json"); }),
+              HasSubstr("table.json: version: duplicate key in a JSON object (got \"version\")"));
+}
+
 TEST(GainTableTest, UnknownKeysAreRejectedAtEveryLevel) {
   // A misspelt key must not be ignored: the message names the path of the key
   // and the key itself, and lists the allowed keys.

@@ -1,6 +1,7 @@
 // Internal (not installed): rejection of unknown keys in JSON objects, shared
-// by the file readers (lpv-problem/1, lpv-gain-table/1) so that a misspelt
-// key ("x_trm", "Bu ") is an error naming its path instead of being ignored.
+// by the file readers (lpv-problem/1, lpv-gain-table/1, lpv-nonlinear/1,
+// lpv-campaign/1) so that a misspelt key ("x_trm", "Bu ", "hld") is an error
+// naming its path instead of being ignored.
 #ifndef LPV_CORE_INTERNAL_JSON_KEYS_H_
 #define LPV_CORE_INTERNAL_JSON_KEYS_H_
 
@@ -30,7 +31,9 @@ void RejectUnknownKeys(const Json& object, const std::string& source, const std:
     if (allowed.count(it.key()) != 0) continue;
     std::string list;
     for (const std::string& key : allowed) list += (list.empty() ? "" : ", ") + key;
-    ThrowInputError(source, JoinJsonPath(field, it.key()), "unknown key (allowed: " + list + ")",
+    ThrowInputError(source, JoinJsonPath(field, it.key()),
+                    allowed.empty() ? std::string("unknown key (this object takes no keys)")
+                                    : "unknown key (allowed: " + list + ")",
                     "\"" + it.key() + "\"");
   }
 }

@@ -28,8 +28,14 @@ int JsonDepth(const std::string& text, int limit = kMaxJsonDepth);
 /// kMaxJsonDepth, naming the limit and the byte offset where it was passed.
 void CheckJsonDepth(const std::string& text, const std::string& source);
 
-/// CheckJsonDepth, then nlohmann's parser; a syntax error is an InputError
-/// "invalid JSON: <what and where>" with source `source`.
+/// CheckJsonDepth, then nlohmann's parser; every lpv loader reads its text
+/// through these. Throws InputError with source `source` and the field path
+/// of the value being parsed ("A.affine.rho[1][0]", "" at the top level):
+/// "invalid JSON: <what and where>" for a syntax error, "number is out of the
+/// range of a double (not finite) (got 1e999)" for a literal that overflows,
+/// and "duplicate key in a JSON object (got "A")" for a key given twice in an
+/// object (RFC 8259 leaves its meaning open; nlohmann keeps the last value,
+/// which would silently drop the first).
 nlohmann::json ParseJsonText(const std::string& text, const std::string& source);
 nlohmann::ordered_json ParseOrderedJsonText(const std::string& text, const std::string& source);
 
