@@ -6,9 +6,9 @@
 #include <stdexcept>
 
 #include "lpv/analysis/expression_function.h"
-#include "lpv/core/input_limits.h"
 #include "lpv/core/internal/file_format.h"
 #include "lpv/core/internal/json_text.h"
+#include "lpv/core/internal/json_values.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
 #include "lpv/model/problem_file.h"
@@ -138,10 +138,7 @@ NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::
   NonlinearProblem p;
   p.source = source;
   p.name = source;
-  if (doc.contains("name")) {
-    if (!doc["name"].is_string()) ThrowInputError(source, "name", "must be a string");
-    p.name = doc["name"].get<std::string>();
-  }
+  if (doc.contains("name")) p.name = internal::ReadString(doc["name"], source, "name");
   if (doc.contains("reference")) {
     if (!doc["reference"].is_object()) ThrowInputError(source, "reference", "must be a JSON object");
     p.reference = doc["reference"].dump();
@@ -171,8 +168,7 @@ NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::
   const auto read_names = [&](const char* key, const char* clash, std::vector<std::string>* out) {
     for (std::size_t i = 0; i < doc[key].size(); ++i) {
       const std::string field = std::string(key) + "[" + std::to_string(i) + "]";
-      if (!doc[key][i].is_string()) ThrowInputError(source, field, "must be a string");
-      const std::string s = doc[key][i].get<std::string>();
+      const std::string s = internal::ReadString(doc[key][i], source, field);
       if (s.empty()) ThrowInputError(source, field, "empty name");
       if (!names.insert(s).second) ThrowInputError(source, field, clash, s);
       out->push_back(s);
@@ -180,24 +176,18 @@ NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::
   };
   read_names("states", "duplicate name (of a state or a parameter)", &p.states);
   if (doc.contains("inputs")) {
-    if (!doc["inputs"].is_array()) ThrowInputError(source, "inputs", "must be an array of input names");
+    internal::RequireList(doc["inputs"], source, "inputs");
     read_names("inputs", "duplicate name (of a state, parameter or input)", &p.inputs);
   }
   if (doc.contains("constants")) {
-    if (!doc["constants"].is_object()) ThrowInputError(source, "constants", "must be an object {name: value}");
+    internal::RequireObject(doc["constants"], source, "constants");
     for (const auto& [name, value] : doc["constants"].items()) {
       const std::string field = "constants." + name;
       if (name.empty()) ThrowInputError(source, "constants", "empty name");
-      if (!value.is_number() || !std::isfinite(value.get<double>())) {
-        ThrowInputError(source, field, "must be a finite number", internal::QuoteJson(value));
-      }
-      if (std::abs(value.get<double>()) > kMaxInputMagnitude) {
-        ThrowInputError(source, field, "magnitude above " + FormatNumber(kMaxInputMagnitude) + " (change the units)",
-                        internal::QuoteJson(value));
-      }
+      const double v = internal::ReadNumber(value, source, field);
       if (!names.insert(name).second) ThrowInputError(source, field, "duplicate name (of a state, parameter or input)");
       p.constant_names.push_back(name);
-      p.constant_values.push_back(value.get<double>());
+      p.constant_values.push_back(v);
     }
   }
   if (p.states.size() + p.parameters.size() + p.inputs.size() + p.constant_names.size() > 256) {
@@ -212,8 +202,7 @@ NonlinearProblem ParseNonlinearProblem(const std::string& json_text, const std::
   for (const std::string& c : p.constant_names) variables.push_back(c);
   for (std::size_t i = 0; i < p.states.size(); ++i) {
     const std::string field = "f[" + std::to_string(i) + "]";
-    if (!doc["f"][i].is_string()) ThrowInputError(source, field, "must be a string (an expression)");
-    p.f.push_back(Expression::Parse(doc["f"][i].get<std::string>(), variables, source, field));
+    p.f.push_back(Expression::Parse(internal::ReadString(doc["f"][i], source, field), variables, source, field));
   }
   // Deviation coordinates: f(0, rho, 0) = 0 on a grid of 5 points per axis
   // (3 beyond 4 parameters, 2 beyond 8).

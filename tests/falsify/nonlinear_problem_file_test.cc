@@ -152,5 +152,29 @@ TEST(NonlinearProblemFileTest, RejectsBadFiles) {
   EXPECT_TRUE(IsNonlinearProblemText(R"({"format": "lpv-nonlinear/1"})"));
 }
 
+TEST(NonlinearProblemFileTest, WrongTypesNameTheFieldAndTheValue) {
+  // The typed readers every loader shares (lpv/core/internal/json_values.h):
+  // the message says what the value is and quotes it.
+  const std::string head = R"({"format": "lpv-nonlinear/1", "parameters": [{"name": "k", "min": 1, "max": 2, "rate": 1}], )";
+  const auto error = [&](const std::string& rest) {
+    try {
+      ParseNonlinearProblem(head + rest, "n.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error(R"("name": 1, "states": ["x"], "f": ["-x"]})"), "n.json: name: expected a string, not a number (got 1)");
+  EXPECT_EQ(error(R"("states": ["x", 2], "f": ["-x", "0"]})"),
+            "n.json: states[1]: expected a string, not a number (got 2)");
+  EXPECT_EQ(error(R"("states": ["x"], "inputs": "u", "f": ["-x + u"]})"),
+            "n.json: inputs: expected a JSON list, not a string (got \"u\")");
+  EXPECT_EQ(error(R"("states": ["x"], "constants": {"c": "1"}, "f": ["-c * x"]})"),
+            "n.json: constants.c: expected a number, not a string (got \"1\")");
+  EXPECT_EQ(error(R"("states": ["x"], "constants": {"c": 1e101}, "f": ["-c * x"]})"),
+            "n.json: constants.c: magnitude above 1e+100 (change the units) (got 1e+101)");
+  EXPECT_EQ(error(R"("states": ["x"], "f": [1]})"), "n.json: f[0]: expected a string, not a number (got 1)");
+}
+
 }  // namespace
 }  // namespace lpv
