@@ -211,14 +211,20 @@ EvidencePackage ReadEvidence(const std::string& dir) {
   const nlohmann::json& doc = package.document;
   internal::CheckFileFormat(doc, path, kFormat);
   try {
-    for (const auto& f : doc.at("files")) {
-      const std::string name = f.at("name").get<std::string>();
+    // The keys lpv verify reads, by type, naming the field (the rest of the
+    // certificate falls to the catch below).
+    const nlohmann::json& files = internal::RequireList(internal::RequireKey(doc, "files", path, ""), path, "files");
+    for (std::size_t k = 0; k < files.size(); ++k) {
+      const std::string at = "files[" + std::to_string(k) + "]";
+      const nlohmann::json& f = internal::RequireObject(files[k], path, at);
+      const std::string name = internal::ReadString(internal::RequireKey(f, "name", path, at), path, at + ".name");
       if (name.find('/') != std::string::npos || name.find("..") != std::string::npos) {
-        ThrowInputError(path, "files[].name", "must be a plain file name", name);
+        ThrowInputError(path, at + ".name", "must be a plain file name", name);
       }
       EvidenceFile file{name, ReadInputFile((fs::path(dir) / name).string(), "evidence file")};
       const std::string digest = Sha256Hex(file.bytes);
-      const std::string recorded = f.at("sha256").get<std::string>();
+      const std::string recorded =
+          internal::ReadString(internal::RequireKey(f, "sha256", path, at), path, at + ".sha256");
       if (digest != recorded) {
         throw ChecksumMismatch(InputErrorMessage(path, "files[" + name + "].sha256",
                                                  "checksum mismatch: the file has " + digest +
@@ -226,12 +232,23 @@ EvidencePackage ReadEvidence(const std::string& dir) {
       }
       package.files.push_back(std::move(file));
     }
-    package.subject = doc.at("subject").get<std::string>();
+    package.subject = internal::ReadString(internal::RequireKey(doc, "subject", path, ""), path, "subject");
     std::vector<Parameter> list;
-    for (const auto& p : doc.at("parameters")) {
-      list.emplace_back(p.at("name").get<std::string>(), p.at("unit").get<std::string>(), p.at("min").get<double>(),
-                        p.at("max").get<double>(), p.at("nominal").get<double>(), RateFrom(p.at("rate"), path),
-                        p.at("grid").get<std::vector<double>>(), path, "parameters");
+    const nlohmann::json& parameters =
+        internal::RequireList(internal::RequireKey(doc, "parameters", path, ""), path, "parameters");
+    for (std::size_t k = 0; k < parameters.size(); ++k) {
+      const std::string at = "parameters[" + std::to_string(k) + "]";
+      const nlohmann::json& p = internal::RequireObject(parameters[k], path, at);
+      const auto key = [&](const char* name) -> const nlohmann::json& { return internal::RequireKey(p, name, path, at); };
+      const auto number = [&](const char* name) { return internal::ReadNumber(key(name), path, at + "." + name); };
+      const nlohmann::json& grid_json = internal::RequireList(key("grid"), path, at + ".grid");
+      std::vector<double> grid;
+      for (std::size_t i = 0; i < grid_json.size(); ++i) {
+        grid.push_back(internal::ReadNumber(grid_json[i], path, at + ".grid[" + std::to_string(i) + "]"));
+      }
+      list.emplace_back(internal::ReadString(key("name"), path, at + ".name"),
+                        internal::ReadString(key("unit"), path, at + ".unit"), number("min"), number("max"),
+                        number("nominal"), RateFrom(key("rate"), path), grid, path, "parameters");
     }
     package.parameters = ParameterSet(std::move(list), path);
     package.polytope_vertices = static_cast<std::size_t>(
@@ -253,11 +270,13 @@ EvidencePackage ReadEvidence(const std::string& dir) {
                             std::numeric_limits<int>::max());
     }
     package.axes = doc.at("axes").get<std::vector<std::vector<double>>>();
-    const nlohmann::json& result = doc.at("result");
-    package.verdict = result.at("verdict").get<std::string>();
-    package.guarantee = result.at("guarantee").get<std::string>();
-    package.margin = result.at("margin").get<double>();
-    package.decay = result.at("decay").get<double>();
+    const nlohmann::json& result =
+        internal::RequireObject(internal::RequireKey(doc, "result", path, ""), path, "result");
+    package.verdict = internal::ReadString(internal::RequireKey(result, "verdict", path, "result"), path, "result.verdict");
+    package.guarantee =
+        internal::ReadString(internal::RequireKey(result, "guarantee", path, "result"), path, "result.guarantee");
+    package.margin = internal::ReadNumber(internal::RequireKey(result, "margin", path, "result"), path, "result.margin");
+    package.decay = internal::ReadNumber(internal::RequireKey(result, "decay", path, "result"), path, "result.decay");
     if (result.contains("scaling")) {
       const nlohmann::json& sc = result.at("scaling");
       package.scaling.time_scale = sc.at("time_scale").get<double>();

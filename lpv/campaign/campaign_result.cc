@@ -62,31 +62,44 @@ nlohmann::json ResultJson(const CampaignResult& r) {
 CampaignResult ResultFromJson(const nlohmann::json& j, const std::string& source, const std::string& field) {
   CampaignResult r;
   internal::RequireObject(j, source, field);
-  r.index = static_cast<std::size_t>(
-      internal::ReadInteger(internal::RequireKey(j, "index", source, field), source, field + ".index", 0, kMaxRuns));
-  try {
-    r.name = j.at("name").get<std::string>();
-    r.kind = j.at("kind").get<std::string>();
-    r.completed = j.at("completed").get<bool>();
-    r.status = j.at("status").get<std::string>();
-    r.passed = j.at("passed").get<bool>();
-    r.failures = j.at("failures").get<std::vector<std::string>>();
-    const nlohmann::json& m = j.at("metrics");
-    CampaignMetrics& x = r.metrics;
-    x.rms_error = m.at("rms_error");
-    x.peak_error = m.at("peak_error");
-    x.peak_control = m.at("peak_control");
-    x.saturation_time = m.at("saturation_time");
-    x.recovery_time = m.at("recovery_time");
-    x.schedule_clamped_time = m.at("schedule_clamped_time");
-    x.envelope_clamped_time = m.at("envelope_clamped_time");
-    x.rate_limited_time = m.at("rate_limited_time");
-    x.holding_time = m.at("holding_time");
-    x.fallback_activations = m.at("fallback_activations");
-    x.envelope_violations = m.at("envelope_violations");
-  } catch (const nlohmann::json::exception& e) {
-    ThrowInputError(source, field, std::string("malformed run result: ") + e.what());
+  const auto key = [&](const char* name) -> const nlohmann::json& {
+    return internal::RequireKey(j, name, source, field);
+  };
+  const auto path = [&](const std::string& name) { return field + "." + name; };
+  r.index = static_cast<std::size_t>(internal::ReadInteger(key("index"), source, path("index"), 0, kMaxRuns));
+  r.name = internal::ReadString(key("name"), source, path("name"));
+  r.kind = internal::ReadString(key("kind"), source, path("kind"));
+  r.completed = internal::ReadBool(key("completed"), source, path("completed"));
+  r.status = internal::ReadString(key("status"), source, path("status"));
+  r.passed = internal::ReadBool(key("passed"), source, path("passed"));
+  const nlohmann::json& failures = internal::RequireList(key("failures"), source, path("failures"));
+  for (std::size_t k = 0; k < failures.size(); ++k) {
+    r.failures.push_back(internal::ReadString(failures[k], source, path("failures[" + std::to_string(k) + "]")));
   }
+  const std::string metrics_field = path("metrics");
+  const nlohmann::json& m = internal::RequireObject(key("metrics"), source, metrics_field);
+  // Metrics are what a run measured: any finite number (no magnitude limit,
+  // a diverging run's peak may be huge).
+  const auto metric = [&](const char* name) {
+    const nlohmann::json& v = internal::RequireKey(m, name, source, metrics_field);
+    if (!v.is_number()) {
+      ThrowInputError(source, metrics_field + "." + name, "expected a number, not " + internal::JsonKind(v),
+                      internal::QuoteJson(v));
+    }
+    return v.get<double>();
+  };
+  CampaignMetrics& x = r.metrics;
+  x.rms_error = metric("rms_error");
+  x.peak_error = metric("peak_error");
+  x.peak_control = metric("peak_control");
+  x.saturation_time = metric("saturation_time");
+  x.recovery_time = metric("recovery_time");
+  x.schedule_clamped_time = metric("schedule_clamped_time");
+  x.envelope_clamped_time = metric("envelope_clamped_time");
+  x.rate_limited_time = metric("rate_limited_time");
+  x.holding_time = metric("holding_time");
+  x.fallback_activations = metric("fallback_activations");
+  x.envelope_violations = metric("envelope_violations");
   return r;
 }
 

@@ -297,6 +297,15 @@ TEST(EvidenceTest, MalformedDocumentsExitTwoNamingTheField) {
        "settings.margin_fraction: expected a number, not a boolean"},
       {[](nlohmann::json& d) { d["polytope_vertices"] = -1; },
        "evidence.json: polytope_vertices: expected an integer in 0..2147483647 (got -1)"},
+      // The keys verify reads: they were exit 2, but "malformed evidence
+      // document: [json.exception...]" named no field.
+      {[](nlohmann::json& d) { d["files"][0]["name"] = 5; },
+       "evidence.json: files[0].name: expected a string, not a number (got 5)"},
+      {[](nlohmann::json& d) { d["subject"] = nullptr; }, "evidence.json: subject: expected a string, not null"},
+      {[](nlohmann::json& d) { d["parameters"][0].erase("nominal"); },
+       "evidence.json: parameters[0].nominal: missing required key"},
+      {[](nlohmann::json& d) { d["result"]["margin"] = "0.1"; },
+       "evidence.json: result.margin: expected a number, not a string (got \"0.1\")"},
   };
   for (const Case& c : cases) {
     const auto r = verify_with(c.edit);

@@ -226,6 +226,13 @@ TEST(CampaignTest, MalformedResultsAreInputErrorsNamingTheField) {
     return std::string("no error");
   };
   EXPECT_EQ(error([](json&) {}), "no error");
+  // A document of one run (as lpv writes it); returns the run.
+  const auto one_run = [](json& d) -> json& {
+    d["runs_total"] = 1;
+    d["runs"] = json::array({ResultJson(CampaignResult{})});
+    return d["runs"][0];
+  };
+  EXPECT_EQ(error([&](json& d) { one_run(d); }), "no error");
   struct Case {
     std::function<void(json&)> edit;
     std::string expected;
@@ -245,6 +252,13 @@ TEST(CampaignTest, MalformedResultsAreInputErrorsNamingTheField) {
       {[](json& d) { d["runs"] = json::array({{{"index", -1}}}); },
        "results.json: runs[0].index: expected an integer in 0..9007199254740992 (got -1)"},
       {[](json& d) { d["runs"] = json::array({1}); }, "results.json: runs[0]: expected a JSON object"},
+      // Every key of a run, by type.
+      {[&](json& d) { one_run(d)["metrics"].erase("rms_error"); },
+       "results.json: runs[0].metrics.rms_error: missing required key"},
+      {[&](json& d) { one_run(d)["passed"] = 1; },
+       "results.json: runs[0].passed: expected a boolean (true or false), not a number (got 1)"},
+      {[&](json& d) { one_run(d)["failures"] = {"ok", 2}; },
+       "results.json: runs[0].failures[1]: expected a string, not a number (got 2)"},
       // No flag per run is allocated: a huge count is a missing run.
       {[](json& d) { d["runs_total"] = 1e15; }, "merge: runs: run 0 is missing (a shard was not given)"},
   };

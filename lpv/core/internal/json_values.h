@@ -71,6 +71,15 @@ std::string ReadString(const Json& value, const std::string& source, const std::
   return value.template get<std::string>();
 }
 
+/// The boolean `value`; InputError "expected a boolean (true or false), not ..." otherwise.
+template <typename Json>
+bool ReadBool(const Json& value, const std::string& source, const std::string& field) {
+  if (!value.is_boolean()) {
+    ThrowInputError(source, field, "expected a boolean (true or false), not " + JsonKind(value), QuoteJson(value));
+  }
+  return value.template get<bool>();
+}
+
 /// The number `value`, of magnitude at most kMaxInputMagnitude (1e100,
 /// lpv/core/input_limits.h); InputError "expected a number, not ..." for any
 /// other type (a boolean is not a number) and "magnitude above 1e+100 (change
