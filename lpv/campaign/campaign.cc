@@ -296,6 +296,12 @@ Campaign ParseCampaign(const std::string& text, const std::string& source, const
   if (doc.contains("dt")) c.dt = Finite(doc.at("dt"), source, "dt");
   if (doc.contains("duration")) c.duration = Finite(doc.at("duration"), source, "duration");
   if (!(c.dt > 0.0) || !(c.duration >= c.dt)) ThrowInputError(source, "dt", "need dt > 0 and duration >= dt");
+  // The simulator's limit (SimulationOptions::IsValid), here so that lpv
+  // validate refuses the file, not the first run.
+  if (c.duration / c.dt > 1e9) {
+    ThrowInputError(source, "dt", "with duration " + FormatNumber(c.duration) + " s gives more than 1e9 samples per run",
+                    FormatNumber(c.dt));
+  }
   c.integrator = doc.contains("integrator") ? internal::ReadString(doc.at("integrator"), source, "integrator") : "cvode";
   if (c.integrator != "cvode" && c.integrator != "rk4") ThrowInputError(source, "integrator", "must be cvode or rk4", c.integrator);
   // CVODE's ranges (CvodeOptions::IsValid), checked here so that the file

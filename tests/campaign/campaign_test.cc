@@ -155,6 +155,8 @@ TEST(CampaignTest, WrongTypesAndRangesNameTheFieldAndTheValue) {
       {[](json& d) { d["rtol"] = -1e-6; }, "bad.json: rtol: must be > 0 and < 1 (got -1e-06)"},
       {[](json& d) { d["rtol"] = 1; }, "bad.json: rtol: must be > 0 and < 1 (got 1)"},
       {[](json& d) { d["atol"] = -1; }, "bad.json: atol: must be > 0 (got -1)"},
+      {[](json& d) { d["duration"] = 1e7; d["dt"] = 0.001; },
+       "bad.json: dt: with duration 10000000 s gives more than 1e9 samples per run (got 0.001)"},
       // Unknown keys of a time signal: a misspelt "hold" was dropped.
       {[](json& d) {
          d["transitions"][0]["schedule"] = {{"type", "reversal"}, {"from", 0}, {"to", 1}, {"start", 0.5},

@@ -433,6 +433,7 @@ def file_samples():
     both("campaign_model_conditioner_tau_0", modified(M, setter("conditioner", {"tau": 0})))
     # Comparisons, and what the referenced files hold: not expressible.
     loader_only("campaign_duration_below_dt", modified(C, lambda d: d.update(dt=1, duration=0.5)))
+    loader_only("campaign_more_than_1e9_samples", modified(C, lambda d: d.update(dt=0.001, duration=1e7)))
     loader_only("campaign_inverted_range",
                 modified(C, setter("monte_carlo", {"runs": 1, "uncertainty": {"a": [1.2, 0.8]}})))
     loader_only("campaign_lesson_nodes_not_increasing", modified(C, setter("nodes", [0.5, 0.2])))
