@@ -1,7 +1,7 @@
 # The layers of lpv/CMakeLists.txt refuse an #include that climbs back up:
 # a file compiled with the include path of the model layer (its own headers
 # and core's, as the build gives it) can include lpv/model and lpv/core
-# headers, and cannot include lpv/analysis, lpv/campaign or problems/lesson.
+# headers, and cannot include lpv/analysis, lpv/campaign or examples/lesson.
 # Run by CTest (tests/CMakeLists.txt) with -DCXX=... -DLAYERS=<build>/layer_include -DWORK=dir.
 file(MAKE_DIRECTORY ${WORK})
 set(flags -std=c++17 -fsyntax-only -I${LAYERS}/model -I${LAYERS}/core)
@@ -29,5 +29,5 @@ try_include(lpv/model/signal.h TRUE)
 try_include(lpv/core/error.h TRUE)
 try_include(lpv/analysis/certify.h FALSE)
 try_include(lpv/campaign/campaign.h FALSE)
-try_include(problems/lesson/lesson_axis.h FALSE)
+try_include(examples/lesson/lesson_axis.h FALSE)
 try_include(solvers/ipopt/lmi_nlp.h FALSE)
