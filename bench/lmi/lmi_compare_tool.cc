@@ -2,16 +2,26 @@
 // common-Lyapunov or rate-bounded parameter-dependent margin problem, or a
 // rate-bounded state-feedback synthesis problem (issue 6 item 5), solves
 // it in this process with the Ipopt backend and with the CSDP library
-// backend, verifies each answer independently, exports the problem to SDPA
-// sparse format for the csdp and sdpa binaries, and prints one JSON object.
+// backend, each with and without constraint generation
+// (lpv/lmi/constraint_generation.h), verifies each answer independently,
+// exports the problem to SDPA sparse format for the csdp and sdpa binaries,
+// and prints one JSON object.
+//
+// Solves (--only, comma-separated; default ipopt,csdp_lib, the libraries'
+// defaults):
+//   ipopt        MakeIpoptSolver(): constraint generation above 64 sampled LMIs
+//   ipopt_nocg   the same without constraint generation (threshold -1)
+//   csdp_lib     MakeCsdpSolver(): CSDP on every LMI
+//   csdp_lib_cg  CSDP under the constraint-generation layer (default options)
 //
 // usage: lmi_compare_tool --kind common|rate|synthesis --n N --points N --seed S
-//                         --export FILE.dat-s [--skip-ipopt] [--skip-csdp]
+//                         --export FILE.dat-s [--only LIST] [--skip-ipopt] [--skip-csdp]
 //                         [--linear-solver auto|dense|mumps]  (Ipopt's KKT solver)
 //                         [--no-epigraph-split]  (phase 1 over every block)
 //                         [--no-interior-step]  (the optimum as the path ends)
 //                         [--no-reuse-path] [--early-gap G] [--max-cosine C]
-//                         (constraint generation)
+//                         (constraint generation; the first four are
+//                         solvers/ipopt/ipopt_options.h, measurement only)
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -20,16 +30,20 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
+#include <sstream>
 #include <string>
 
 #include "lpv/analysis/lyapunov_basis.h"
 #include "lpv/analysis/matrix_function.h"
 #include "lpv/core/build_info.h"
+#include "lpv/lmi/constraint_generation.h"
 #include "lpv/lmi/csdp_solver.h"
 #include "lpv/lmi/ipopt_solver.h"
 #include "lpv/lmi/sdpa_export.h"
 #include "lpv/lmi/verdict.h"
 #include "lpv/model/parameter.h"
+#include "solvers/ipopt/ipopt_options.h"
 #include "lpv/synthesis/state_feedback_lmi.h"
 #include "tests/support/lmi_test_problems.h"
 #include "tests/support/synthesis_test_problem.h"
@@ -88,9 +102,9 @@ int main(int argc, char** argv) {
   int points = 2;
   unsigned seed = 1;
   std::string export_path;
-  bool skip_ipopt = false;
-  bool skip_csdp = false;
+  std::set<std::string> only = {"ipopt", "csdp_lib"};
   lpv::IpoptBackendOptions ipopt_options;
+  lpv::ipopt_internal::IpoptExperimentOptions experiments;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -105,13 +119,24 @@ int main(int argc, char** argv) {
     else if (a == "--points") points = std::stoi(next());
     else if (a == "--seed") seed = static_cast<unsigned>(std::stoul(next()));
     else if (a == "--export") export_path = next();
-    else if (a == "--skip-ipopt") skip_ipopt = true;
-    else if (a == "--skip-csdp") skip_csdp = true;
-    else if (a == "--no-epigraph-split") ipopt_options.phase1_epigraph_split = false;
-    else if (a == "--no-reuse-path") ipopt_options.constraint_generation_reuse_path = false;
-    else if (a == "--early-gap") ipopt_options.constraint_generation_early_gap = std::stod(next());
-    else if (a == "--no-interior-step") ipopt_options.interior_step = false;
-    else if (a == "--max-cosine") ipopt_options.constraint_generation_max_cosine = std::stod(next());
+    else if (a == "--only") {
+      only.clear();
+      std::stringstream list(next());
+      for (std::string item; std::getline(list, item, ',');) {
+        if (item != "ipopt" && item != "ipopt_nocg" && item != "csdp_lib" && item != "csdp_lib_cg") {
+          std::cerr << "bad --only entry " << item << "\n";
+          return 2;
+        }
+        only.insert(item);
+      }
+    }
+    else if (a == "--skip-ipopt") only.erase("ipopt");
+    else if (a == "--skip-csdp") only.erase("csdp_lib");
+    else if (a == "--no-epigraph-split") experiments.phase1_epigraph_split = false;
+    else if (a == "--no-reuse-path") experiments.reuse_path = false;
+    else if (a == "--early-gap") experiments.early_gap = std::stod(next());
+    else if (a == "--no-interior-step") experiments.interior_step = false;
+    else if (a == "--max-cosine") ipopt_options.constraint_generation.max_cosine = std::stod(next());
     else if (a == "--linear-solver") {
       const std::string v = next();
       if (v == "auto") ipopt_options.linear_solver = lpv::IpoptLinearSolver::kAuto;
@@ -166,13 +191,26 @@ int main(int argc, char** argv) {
   out["lmis"] = problem->lmis().size();
   out["scalars"] = problem->num_scalars();
   if (!export_path.empty()) lpv::SaveSdpaSparse(*problem, export_path);
-  if (!skip_ipopt) {
-    auto ipopt = lpv::MakeIpoptSolver(ipopt_options);
+  // Whether the defaults apply constraint generation (the variants with and
+  // without it differ only then).
+  out["uses_cg"] = lpv::UsesConstraintGeneration(*problem, ipopt_options.constraint_generation);
+  if (only.count("ipopt")) {
+    auto ipopt = lpv::ipopt_internal::MakeIpoptSolverWith(ipopt_options, experiments);
     out["ipopt"] = Run(*ipopt, *problem, t_offset);
   }
-  if (!skip_csdp) {
+  if (only.count("ipopt_nocg")) {
+    lpv::IpoptBackendOptions all = ipopt_options;
+    all.constraint_generation.threshold = -1;
+    auto ipopt = lpv::ipopt_internal::MakeIpoptSolverWith(all, experiments);
+    out["ipopt_nocg"] = Run(*ipopt, *problem, t_offset);
+  }
+  if (only.count("csdp_lib")) {
     auto csdp = lpv::MakeCsdpSolver();
     out["csdp_lib"] = Run(*csdp, *problem, t_offset);
+  }
+  if (only.count("csdp_lib_cg")) {
+    auto csdp = lpv::MakeConstraintGenerationSolver(lpv::MakeCsdpSolver());
+    out["csdp_lib_cg"] = Run(*csdp, *problem, t_offset);
   }
   std::cout << out.dump() << std::endl;
   return 0;

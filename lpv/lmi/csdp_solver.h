@@ -11,7 +11,11 @@ namespace lpv {
 
 /// A CSDP-backed LmiSolver. The problem is posed as CSDP's dual form
 /// (y = x, Z = blockdiag of the LMIs' F(x) - margin I); the primal matrices X
-/// are returned as lmi_duals.
+/// are returned as lmi_duals. Every LMI is handed to CSDP: no constraint
+/// generation by default, so that the second opinion does not share the
+/// product's constraint-generation layer (measured with it:
+/// docs/benchmarks.md, "Constraint generation as a layer"); for it, wrap it:
+/// MakeConstraintGenerationSolver(MakeCsdpSolver()) (constraint_generation.h).
 std::unique_ptr<LmiSolver> MakeCsdpSolver();
 
 }  // namespace lpv

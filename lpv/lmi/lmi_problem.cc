@@ -380,6 +380,24 @@ AffineCoefficients LmiProblem::Coefficients(const LmiExpression& F) const {
   return c;
 }
 
+LmiProblem LmiProblem::WithLmis(const std::vector<int>& lmis) const {
+  LmiProblem sub;
+  sub.id_ = id_;
+  sub.num_scalars_ = num_scalars_;
+  sub.variables_ = variables_;
+  sub.equalities_ = equalities_;
+  sub.objective_ = objective_;
+  sub.objective_constant_ = objective_constant_;
+  sub.lmis_.reserve(lmis.size());
+  for (int b : lmis) {
+    if (b < 0 || b >= static_cast<int>(lmis_.size())) {
+      ThrowInputError(kSource, "WithLmis", "LMI index out of range", std::to_string(b));
+    }
+    sub.lmis_.push_back(lmis_[static_cast<std::size_t>(b)]);
+  }
+  return sub;
+}
+
 Eigen::MatrixXd LmiProblem::Evaluate(const LmiExpression& F, const Eigen::VectorXd& x) const {
   CheckExpression("Evaluate", F);
   if (x.size() != num_scalars_) {

@@ -161,6 +161,12 @@ class LmiProblem {
   /// Human-readable name of scalar k of x: "t", "P(0,1)" (for messages).
   std::string ScalarName(int k) const;
 
+  /// The problem with only the LMIs listed (indices into lmis(), in that
+  /// order): the same variables, equalities, objective and id (its
+  /// expressions are this problem's). For solvers that work on subsets of
+  /// the LMIs (constraint_generation.h). InputError for an index out of range.
+  LmiProblem WithLmis(const std::vector<int>& lmis) const;
+
   /// Unique id of this problem; expressions remember the problem they were
   /// built from.
   std::uint64_t id() const { return id_; }

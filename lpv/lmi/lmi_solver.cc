@@ -44,4 +44,9 @@ void CheckSolveOptions(const LmiSolveOptions& options, const std::string& source
   }
 }
 
+LmiSolution LmiSolver::SolveSeparated(const LmiProblem& problem, const LmiSolveOptions& options,
+                                      SeparationOracle& /*oracle*/) {
+  return Solve(problem, options);
+}
+
 }  // namespace lpv

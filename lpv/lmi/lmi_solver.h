@@ -19,6 +19,7 @@
 namespace lpv {
 
 struct LmiSolution;
+class SeparationOracle;  // lpv/lmi/constraint_generation.h
 
 /// What the solver reports (not a verdict).
 enum class SolverStatus {
@@ -84,6 +85,19 @@ class LmiSolver {
   /// Solves `problem`. Never throws for numerical outcomes (statuses); throws
   /// InputError for options that are invalid (negative limits, NaN tolerance).
   virtual LmiSolution Solve(const LmiProblem& problem, const LmiSolveOptions& options) = 0;
+
+  /// Constraint generation inside the solver's own path (optional; see
+  /// lpv/lmi/constraint_generation.h): true when SolveSeparated is this
+  /// solver's own. The constraint-generation layer then hands it its oracle
+  /// instead of solving subproblems one after the other.
+  virtual bool separates_in_path() const { return false; }
+  /// Solves `problem` with its sampled LMIs handled through `oracle`: the
+  /// solver calls oracle.Start with its reduced problem, solves on
+  /// oracle.active(), checks oracle.Violated and adds through oracle.Add
+  /// until nothing is violated, and returns the active set in active_lmis.
+  /// The default (a solver without it) is Solve(problem, options).
+  virtual LmiSolution SolveSeparated(const LmiProblem& problem, const LmiSolveOptions& options,
+                                     SeparationOracle& oracle);
 };
 
 }  // namespace lpv

@@ -26,6 +26,7 @@
 #include "lpv/lmi/lmi_problem.h"
 #include "lpv/lmi/reduced_problem.h"
 #include "lpv/lmi/verdict.h"
+#include "solvers/ipopt/ipopt_options.h"
 #include "tests/support/lmi_test_problems.h"
 
 namespace lpv::ipopt_internal {
@@ -170,7 +171,7 @@ TEST(EpigraphSplitTest, ShiftPutsTheTightestDroppedBlockAtTau) {
 // (I <= P <= 0.5 I with t free): the certificate has zero multipliers on the
 // dropped blocks and must pass the independent check.
 TEST(EpigraphSplitTest, SolverAgreesWithAndWithoutTheSplit) {
-  IpoptBackendOptions off;
+  IpoptExperimentOptions off;
   off.phase1_epigraph_split = false;
   int with_iterations = 0, without_iterations = 0;
   for (unsigned seed : {1u, 2u, 3u}) {
@@ -178,7 +179,7 @@ TEST(EpigraphSplitTest, SolverAgreesWithAndWithoutTheSplit) {
       const auto mp = testing::MakeMarginProblem(testing::RandomPolytope(4, 6, shift, 0.3, seed),
                                                  100.0, LmiRole::kSampled);
       const LmiSolution with = MakeIpoptSolver()->Solve(mp->problem, {});
-      const LmiSolution without = MakeIpoptSolver(off)->Solve(mp->problem, {});
+      const LmiSolution without = MakeIpoptSolverWith({}, off)->Solve(mp->problem, {});
       const LmiSolution cs = MakeCsdpSolver()->Solve(mp->problem, {});
       ASSERT_EQ(with.status, SolverStatus::kSolved) << with.raw_status;
       ASSERT_EQ(without.status, SolverStatus::kSolved) << without.raw_status;
@@ -259,10 +260,10 @@ TEST(EpigraphSplitTest, StrictlyFeasibleStartIsReturnedUnchanged) {
   ASSERT_GT(testing::MinLmiEigenvalue(problem, start.x), 1.0);
   LmiSolveOptions o;
   o.warm_start = &start;
-  IpoptBackendOptions off;
+  IpoptExperimentOptions off;
   off.phase1_epigraph_split = false;
   const LmiSolution with = MakeIpoptSolver()->Solve(problem, o);
-  const LmiSolution without = MakeIpoptSolver(off)->Solve(problem, o);
+  const LmiSolution without = MakeIpoptSolverWith({}, off)->Solve(problem, o);
   ASSERT_EQ(with.status, SolverStatus::kSolved) << with.raw_status;
   ASSERT_EQ(without.status, SolverStatus::kSolved) << without.raw_status;
   EXPECT_EQ(with.x, without.x);

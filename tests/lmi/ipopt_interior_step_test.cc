@@ -24,6 +24,7 @@
 #include "lpv/lmi/lmi_problem.h"
 #include "lpv/lmi/reduced_problem.h"
 #include "lpv/lmi/verdict.h"
+#include "solvers/ipopt/ipopt_options.h"
 #include "tests/support/synthesis_test_problem.h"
 
 namespace lpv::ipopt_internal {
@@ -102,10 +103,10 @@ TEST(InteriorStepTest, SynthesisOptimaPassTheIndependentCheck) {
       const std::uint32_t seed = 7919u * s;
       const auto lmi = testing::MakeSynthesisBenchProblem(n, points, seed);
       const int t = lmi->problem.variable(lmi->t).offset;
-      IpoptBackendOptions plain;
+      IpoptExperimentOptions plain;
       plain.interior_step = false;
       const LmiSolution with = MakeIpoptSolver()->Solve(lmi->problem, {});
-      const LmiSolution without = MakeIpoptSolver(plain)->Solve(lmi->problem, {});
+      const LmiSolution without = MakeIpoptSolverWith({}, plain)->Solve(lmi->problem, {});
       ASSERT_EQ(with.status, SolverStatus::kSolved) << with.raw_status;
       ASSERT_EQ(without.status, SolverStatus::kSolved) << without.raw_status;
       const double budget = 0.1 * 1e-8 * (1.0 + std::abs(without.primal_objective));

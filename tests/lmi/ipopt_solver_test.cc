@@ -28,6 +28,7 @@
 #include "lpv/lmi/lmi_solver.h"
 #include "lpv/lmi/verdict.h"
 #include "tests/support/input_error_of.h"
+#include "solvers/ipopt/ipopt_options.h"
 #include "tests/support/lmi_test_problems.h"
 
 namespace lpv {
@@ -35,6 +36,10 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using ipopt_internal::IpoptExperimentOptions;
+using ipopt_internal::IpoptFormulation;
+using ipopt_internal::IpoptFormulationName;
+using ipopt_internal::MakeIpoptSolverWith;
 using testing::LyapunovSolution;
 using testing::MakeMarginProblem;
 using testing::MinLmiEigenvalue;
@@ -42,9 +47,9 @@ using testing::RandomPolytope;
 
 LmiSolution SolveIpopt(const LmiProblem& problem, IpoptFormulation f,
                        LmiSolveOptions options = {}) {
-  IpoptBackendOptions o;
-  o.formulation = f;
-  return MakeIpoptSolver(o)->Solve(problem, options);
+  IpoptExperimentOptions e;
+  e.formulation = f;
+  return MakeIpoptSolverWith({}, e)->Solve(problem, options);
 }
 
 class IpoptFormulationTest : public ::testing::TestWithParam<IpoptFormulation> {};
@@ -57,9 +62,9 @@ INSTANTIATE_TEST_SUITE_P(Formulations, IpoptFormulationTest,
 
 TEST(IpoptSolverTest, NamesAndDefaults) {
   EXPECT_EQ(MakeIpoptSolver()->name(), "ipopt-barrier");
-  IpoptBackendOptions o;
-  o.formulation = IpoptFormulation::kPivots;
-  EXPECT_EQ(MakeIpoptSolver(o)->name(), "ipopt-pivots");
+  IpoptExperimentOptions e;
+  e.formulation = IpoptFormulation::kPivots;
+  EXPECT_EQ(MakeIpoptSolverWith({}, e)->name(), "ipopt-pivots");
   EXPECT_TRUE(MakeIpoptSolver()->available());
 }
 
@@ -239,7 +244,7 @@ TEST(IpoptSolverTest, ConstraintGenerationMatchesOneShot) {
   const auto mp =
       MakeMarginProblem(RandomPolytope(4, 200, 0.5, 0.3, 11), 100.0, LmiRole::kSampled);
   IpoptBackendOptions all;
-  all.constraint_generation_threshold = -1;
+  all.constraint_generation.threshold = -1;
   const LmiSolution one = MakeIpoptSolver(all)->Solve(mp->problem, {});
   const LmiSolution cg = MakeIpoptSolver()->Solve(mp->problem, {});
   ASSERT_EQ(one.status, SolverStatus::kSolved) << one.raw_status;
@@ -265,9 +270,9 @@ TEST(IpoptSolverTest, ConstraintGenerationMatchesOneShot) {
 TEST(IpoptSolverTest, LaterRoundsStartOnThePreviousPath) {
   const auto mp =
       MakeMarginProblem(RandomPolytope(8, 100, 0.5, 0.3, 6), 100.0, LmiRole::kSampled);
-  IpoptBackendOptions scratch;
-  scratch.constraint_generation_reuse_path = false;
-  const LmiSolution cold = MakeIpoptSolver(scratch)->Solve(mp->problem, {});
+  IpoptExperimentOptions scratch;
+  scratch.reuse_path = false;
+  const LmiSolution cold = MakeIpoptSolverWith({}, scratch)->Solve(mp->problem, {});
   const LmiSolution reuse = MakeIpoptSolver()->Solve(mp->problem, {});
   const LmiSolution cs = MakeCsdpSolver()->Solve(mp->problem, {});
   ASSERT_EQ(cold.status, SolverStatus::kSolved) << cold.raw_status;
@@ -286,7 +291,7 @@ TEST(IpoptSolverTest, LaterRoundsStartOnThePreviousPath) {
             << reuse.iterations << " on the previous path\n";
 }
 
-// The early check (constraint_generation_early_gap) finds the first round's
+// The early check (IpoptExperimentOptions::early_gap) finds the first round's
 // violators on its path, before the path reaches the solve tolerance: the
 // same optimum as CSDP and as the check at optima only (1e-6 relative, the
 // benchmark's agreement; both Ipopt runs end at duality gap 1e-8), every
@@ -298,9 +303,9 @@ TEST(IpoptSolverTest, LaterRoundsStartOnThePreviousPath) {
 TEST(IpoptSolverTest, EarlyCheckFindsViolatorsBeforeTheOptimum) {
   const auto mp =
       MakeMarginProblem(RandomPolytope(8, 100, 0.5, 0.3, 6), 100.0, LmiRole::kSampled);
-  IpoptBackendOptions off;
-  off.constraint_generation_early_gap = 0.0;
-  const LmiSolution late = MakeIpoptSolver(off)->Solve(mp->problem, {});
+  IpoptExperimentOptions off;
+  off.early_gap = 0.0;
+  const LmiSolution late = MakeIpoptSolverWith({}, off)->Solve(mp->problem, {});
   const LmiSolution early = MakeIpoptSolver()->Solve(mp->problem, {});
   const LmiSolution cs = MakeCsdpSolver()->Solve(mp->problem, {});
   ASSERT_EQ(late.status, SolverStatus::kSolved) << late.raw_status;
@@ -476,9 +481,9 @@ TEST(IpoptSolverTest, InvalidOptionsAndProblemsAreRejected) {
   bo.variable_bound = 0.0;
   EXPECT_THROW(MakeIpoptSolver(bo)->Solve(mp->problem, {}), InputError);
   for (double gap : {-1e-3, std::nan(""), std::numeric_limits<double>::infinity()}) {
-    IpoptBackendOptions eg;
-    eg.constraint_generation_early_gap = gap;
-    EXPECT_THROW(MakeIpoptSolver(eg)->Solve(mp->problem, {}), InputError) << gap;
+    IpoptExperimentOptions eg;
+    eg.early_gap = gap;
+    EXPECT_THROW(MakeIpoptSolverWith({}, eg)->Solve(mp->problem, {}), InputError) << gap;
   }
   LmiSolution wrong;
   wrong.x = VectorXd::Zero(1);

@@ -1,5 +1,5 @@
 // Tests of constraint generation's choice of the LMIs to add
-// (solvers/ipopt/cut_selection.h): the cut normal against a finite
+// (lpv/lmi/cut_selection.h): the cut normal against a finite
 // difference of the least eigenvalue, the selection rule on cuts with known
 // angles, and, through the Ipopt backend, that skipping parallel cuts ends
 // with fewer active LMIs and the same optimum.
@@ -8,7 +8,7 @@
 // (truncation ~1e-12 here, rounding ~1e-16 / 1e-6 = 1e-10 relative), so at
 // 1e-6. The optimum 2 of the scalar problem is compared at 1e-6 relative, the
 // benchmark's agreement (the barrier stops at duality gap 1e-8).
-#include "solvers/ipopt/cut_selection.h"
+#include "lpv/lmi/cut_selection.h"
 
 #include <gtest/gtest.h>
 
@@ -24,7 +24,7 @@
 #include "lpv/lmi/reduced_problem.h"
 #include "tests/support/lmi_test_problems.h"
 
-namespace lpv::ipopt_internal {
+namespace lpv {
 namespace {
 
 using Eigen::MatrixXd;
@@ -120,10 +120,10 @@ TEST(CutSelectionTest, SolverEndsWithFewerActiveLmisAndTheSameOptimum) {
   cost << 1.0, 1.0;
   problem.SetObjective(cost);
   IpoptBackendOptions diverse;
-  diverse.constraint_generation_threshold = 0;
-  diverse.constraint_generation_batch = 4;
+  diverse.constraint_generation.threshold = 0;
+  diverse.constraint_generation.batch = 4;
   IpoptBackendOptions most_violated = diverse;
-  most_violated.constraint_generation_max_cosine = 1.0;
+  most_violated.constraint_generation.max_cosine = 1.0;
   const LmiSolution d = MakeIpoptSolver(diverse)->Solve(problem, {});
   const LmiSolution m = MakeIpoptSolver(most_violated)->Solve(problem, {});
   ASSERT_EQ(d.status, SolverStatus::kSolved) << d.raw_status;
@@ -141,10 +141,10 @@ TEST(CutSelectionTest, MaxCosineOutsideTheUnitIntervalIsAnInputError) {
   problem.AddLmi("a", problem.Scaled(a, One(1)));
   for (double c : {0.0, -0.5, 1.5, std::nan("")}) {
     IpoptBackendOptions o;
-    o.constraint_generation_max_cosine = c;
+    o.constraint_generation.max_cosine = c;
     EXPECT_THROW(MakeIpoptSolver(o)->Solve(problem, {}), InputError) << c;
   }
 }
 
 }  // namespace
-}  // namespace lpv::ipopt_internal
+}  // namespace lpv

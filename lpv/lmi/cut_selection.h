@@ -16,9 +16,9 @@
 // is lambda_min(G_b(z)) + g'(z' - z), g_j = v' G_bj v (its gradient when
 // the eigenvalue is simple). Two cuts are compared by the cosine of their
 // normals g in the reduced coordinates z.
-// Internal to solvers/ipopt.
-#ifndef LPV_SOLVERS_IPOPT_CUT_SELECTION_H_
-#define LPV_SOLVERS_IPOPT_CUT_SELECTION_H_
+// Used by the constraint-generation layer (constraint_generation.h).
+#ifndef LPV_LMI_CUT_SELECTION_H_
+#define LPV_LMI_CUT_SELECTION_H_
 
 #include <utility>
 #include <vector>
@@ -27,12 +27,12 @@
 
 #include "lpv/lmi/reduced_problem.h"
 
-namespace lpv::ipopt_internal {
+namespace lpv {
 
 /// The unit normal g / |g| (rp.num_reduced entries) of LMI b's cut at z
 /// (see above); the zero vector when g = 0 (a block that does not depend on
 /// z). b must index rp.blocks and z have rp.num_reduced entries (not
-/// checked: internal).
+/// checked).
 Eigen::VectorXd CutNormal(const ReducedProblem& rp, int b, const Eigen::VectorXd& z);
 
 /// Blocks to add, from `violated` ((least eigenvalue, block) pairs, most
@@ -46,6 +46,6 @@ std::vector<int> SelectDiverseCuts(const ReducedProblem& rp,
                                    const std::vector<std::pair<double, int>>& violated,
                                    const Eigen::VectorXd& z, int batch, double max_cosine);
 
-}  // namespace lpv::ipopt_internal
+}  // namespace lpv
 
-#endif  // LPV_SOLVERS_IPOPT_CUT_SELECTION_H_
+#endif  // LPV_LMI_CUT_SELECTION_H_

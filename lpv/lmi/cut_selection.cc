@@ -1,10 +1,10 @@
 // Constraint generation's choice of the LMIs to add (cut_selection.h).
-#include "solvers/ipopt/cut_selection.h"
+#include "lpv/lmi/cut_selection.h"
 
 #include <Eigen/Dense>
 #include <cstddef>
 
-namespace lpv::ipopt_internal {
+namespace lpv {
 
 Eigen::VectorXd CutNormal(const ReducedProblem& rp, int b, const Eigen::VectorXd& z) {
   const ReducedBlock& rb = rp.blocks[static_cast<std::size_t>(b)];
@@ -47,4 +47,4 @@ std::vector<int> SelectDiverseCuts(const ReducedProblem& rp,
   return taken;
 }
 
-}  // namespace lpv::ipopt_internal
+}  // namespace lpv
