@@ -5,7 +5,6 @@
 // every command that takes it (issue 25 item 3).
 #include <gtest/gtest.h>
 
-#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -26,21 +25,24 @@ std::string Reference() {
   return r.out;
 }
 
-// Command name -> the options of its table, from the generated reference.
+// Command name -> the options of its table, from the generated reference:
+// headings "### `lpv NAME`" and rows "| `--option VALUE` | ...". (Plain
+// string matching: std::regex trips GCC 12's -Wmaybe-uninitialized in the
+// sanitizer build.)
 std::vector<std::pair<std::string, std::vector<std::string>>> CommandsAndOptions(const std::string& reference) {
   std::vector<std::pair<std::string, std::vector<std::string>>> out;
-  const std::regex heading("^### `lpv ([a-z-]+)`$");
-  const std::regex row("^\\| `(--[a-z0-9-]+)");
+  const std::string heading = "### `lpv ";
+  const std::string row = "| `--";
   std::size_t start = 0;
   while (start < reference.size()) {
     std::size_t end = reference.find('\n', start);
     if (end == std::string::npos) end = reference.size();
     const std::string line = reference.substr(start, end - start);
-    std::smatch m;
-    if (std::regex_search(line, m, heading)) {
-      out.push_back({m[1], {}});
-    } else if (std::regex_search(line, m, row) && !out.empty()) {
-      out.back().second.push_back(m[1]);
+    if (line.rfind(heading, 0) == 0 && line.size() > heading.size() && line.back() == '`') {
+      out.push_back({line.substr(heading.size(), line.size() - heading.size() - 1), {}});
+    } else if (line.rfind(row, 0) == 0 && !out.empty()) {
+      const std::size_t name_end = line.find_first_of(" `", row.size());
+      out.back().second.push_back(line.substr(row.size() - 2, name_end - (row.size() - 2)));
     }
     start = end + 1;
   }
