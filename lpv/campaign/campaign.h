@@ -1,13 +1,15 @@
 // Verification campaigns (§9.2-9.3, issue 5 item 3): a file lists
 // transition tests, a Monte Carlo sample and fault tests of a scheduled loop
-// (the lesson's built-in one, or a plant model with a gain table), with
+// (a plant registered by the program, campaign_plant.h, such as the lesson's
+// loop, or a plant model with a gain table), with
 // pass/fail criteria; this file parses it into the runs to simulate.
 //
 // Format "lpv-campaign/1" (JSON object):
-//   "name": text (required); "scenario": "lesson" (the built-in loop, the
-//   default) or "model" (below);
-//   "nodes": design nodes of the lesson's table (lesson only; default the
-//   lesson's); "dt", "duration" [s];
+//   "name": text (required); "scenario": the name of a registered plant
+//   ("lesson", the default, once lpv::lesson::RegisterLesson has run) or
+//   "model" (below);
+//   "nodes": design nodes of the registered plant's table (not for "model";
+//   default the plant's); "dt", "duration" [s];
 //   "integrator": "cvode" (default) or "rk4"; "rtol", "atol" (CVODE);
 //   "seed": integer (default 1); "recovery_tolerance": |e| band for the
 //   recovery time (default 0.05);
@@ -123,7 +125,7 @@ struct CampaignRun {
 struct Campaign {
   std::string name;
   std::string source;
-  std::string scenario = "lesson";  ///< "lesson" or "model"
+  std::string scenario = "lesson";  ///< a registered plant (campaign_plant.h; the file default "lesson") or "model"
   std::vector<double> nodes;        ///< lesson: the table's nodes
   /// Model scenario: the plant, its gain table (loaded and checked by
   /// ParseCampaign), their paths as given, the tracked state and the
