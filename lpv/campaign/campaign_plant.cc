@@ -1,23 +1,17 @@
 #include "lpv/campaign/campaign_plant.h"
 
-#include <algorithm>
-#include <map>
-#include <mutex>
 #include <stdexcept>
 #include <utility>
+
+#include "lpv/core/internal/named_registry.h"
 
 namespace lpv {
 
 namespace {
 
-std::map<std::string, RegisteredCampaignPlant>& Registry() {
-  static std::map<std::string, RegisteredCampaignPlant> registry;
+internal::NamedRegistry<RegisteredCampaignPlant>& Registry() {
+  static internal::NamedRegistry<RegisteredCampaignPlant> registry;
   return registry;
-}
-
-std::mutex& RegistryMutex() {
-  static std::mutex mutex;
-  return mutex;
 }
 
 }  // namespace
@@ -31,22 +25,12 @@ void RegisterCampaignPlant(RegisteredCampaignPlant plant) {
     throw std::invalid_argument("RegisterCampaignPlant: plant '" + plant.name +
                                 "' needs make_table, run, validate_nodes, states > 0 and at most 3 factors");
   }
-  const std::lock_guard<std::mutex> lock(RegistryMutex());
   const std::string name = plant.name;
-  Registry()[name] = std::move(plant);
+  Registry().Put(name, std::move(plant));
 }
 
-const RegisteredCampaignPlant* FindCampaignPlant(const std::string& name) {
-  const std::lock_guard<std::mutex> lock(RegistryMutex());
-  const auto it = Registry().find(name);
-  return it == Registry().end() ? nullptr : &it->second;
-}
+const RegisteredCampaignPlant* FindCampaignPlant(const std::string& name) { return Registry().Find(name); }
 
-std::vector<std::string> CampaignPlantNames() {
-  const std::lock_guard<std::mutex> lock(RegistryMutex());
-  std::vector<std::string> names;
-  for (const auto& entry : Registry()) names.push_back(entry.first);
-  return names;
-}
+std::vector<std::string> CampaignPlantNames() { return Registry().Names(); }
 
 }  // namespace lpv

@@ -6,8 +6,9 @@
 // campaigns, their loader and their runner branch on what a registered plant
 // declares, never on its name.
 //
-// Thread safety: register before loading or running campaigns (the registry
-// is read without a lock afterwards; RegisterCampaignPlant takes one).
+// Thread safety: registering and looking up are safe from any thread; register
+// before loading campaigns that name the plant (a plant registered again
+// replaces its entry in place, which a running campaign may be reading).
 #ifndef LPV_CAMPAIGN_CAMPAIGN_PLANT_H_
 #define LPV_CAMPAIGN_CAMPAIGN_PLANT_H_
 

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <stdexcept>
 #include <optional>
 #include <random>
@@ -15,6 +14,7 @@
 #include "lpv/core/internal/json_keys.h"
 #include "lpv/core/internal/json_text.h"
 #include "lpv/core/internal/json_values.h"
+#include "lpv/core/internal/named_registry.h"
 
 namespace lpv {
 
@@ -25,28 +25,14 @@ struct RegisteredSignal {
   std::vector<double> events;
 };
 
-std::map<std::string, RegisteredSignal>& SignalRegistry() {
-  static std::map<std::string, RegisteredSignal> registry;
+internal::NamedRegistry<RegisteredSignal>& SignalRegistry() {
+  static internal::NamedRegistry<RegisteredSignal> registry;
   return registry;
 }
 
-std::mutex& SignalMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
+const RegisteredSignal* FindRegisteredSignal(const std::string& name) { return SignalRegistry().Find(name); }
 
-const RegisteredSignal* FindRegisteredSignal(const std::string& name) {
-  const std::lock_guard<std::mutex> lock(SignalMutex());
-  const auto it = SignalRegistry().find(name);
-  return it == SignalRegistry().end() ? nullptr : &it->second;
-}
-
-std::vector<std::string> RegisteredSignalNames() {
-  const std::lock_guard<std::mutex> lock(SignalMutex());
-  std::vector<std::string> names;
-  for (const auto& entry : SignalRegistry()) names.push_back(entry.first);
-  return names;
-}
+std::vector<std::string> RegisteredSignalNames() { return SignalRegistry().Names(); }
 
 double Number(const nlohmann::json& spec, const char* key, const std::string& source, const std::string& field,
               std::optional<double> fallback = std::nullopt) {
@@ -101,8 +87,7 @@ void RegisterTimeSignal(const std::string& name, std::function<double(double)> f
     if (name == builtin) throw std::invalid_argument("RegisterTimeSignal: '" + name + "' is a built-in signal type");
   }
   if (name.empty() || !f) throw std::invalid_argument("RegisterTimeSignal: a signal needs a name and a function");
-  const std::lock_guard<std::mutex> lock(SignalMutex());
-  SignalRegistry()[name] = RegisteredSignal{std::move(f), std::move(events)};
+  SignalRegistry().Put(name, RegisteredSignal{std::move(f), std::move(events)});
 }
 
 TimeSignal TimeSignal::Parse(const nlohmann::json& spec, const std::string& source, const std::string& field,
