@@ -49,13 +49,15 @@ lpv_layer(analysis  DIR lpv/analysis  USES lmi schedule)
 lpv_layer(falsify   DIR lpv/falsify   USES analysis sim)
 lpv_layer(campaign  DIR lpv/campaign  USES falsify)
 lpv_layer(synthesis DIR lpv/synthesis USES falsify)
+# Registered plants and the workflows over them.
+lpv_layer(plant     DIR lpv/plant     USES campaign synthesis)
 # Backends: they implement the factories lpv/lmi and lpv/sim declare.
 lpv_layer(ipopt     DIR solvers/ipopt USES lmi LIBS PkgConfig::IPOPT)
 lpv_layer(csdp      DIR solvers/csdp  USES lmi)
 lpv_layer(cvode     DIR solvers/cvode USES sim
           LIBS SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 # The lesson's example: a registered plant over the library (above it).
-lpv_layer(lesson    DIR examples/lesson USES campaign synthesis)
+lpv_layer(lesson    DIR examples/lesson USES plant)
 
 set(LPV_LAYER_OBJECTS "")
 foreach(layer ${LPV_LAYERS})

@@ -40,10 +40,7 @@ constexpr double kMaxLmiBlocks = 100000;
 
 /// Largest number of enumerated rate vertices of a polytope (kAuto): 8, so
 /// that N <= 4 vertices (2, 6 and 6 rate vertices) are enumerated exactly.
-/// Measured on the report's 6-state polytopes (Ipopt): 5 vertices, 30 rate
-/// vertices, 1.9 s enumerated against 0.45 s with the slack bound (decay
-/// rate 0.7183 against 0.7121); 6 vertices, 20 rate vertices, 8.4 s
-/// against 0.6 s.
+/// (The timings behind 8: docs/benchmarks.md, "Figures behind defaults".)
 constexpr double kMaxEnumeratedRateVertices = 8;
 /// Largest number of Polya coefficient conditions of a polytope
 /// certification: beyond it the problem is refused (InputError) with the
@@ -62,8 +59,8 @@ struct CertifyOptions {
   int max_rounds = 12;
   /// Largest number of decision scalars of one LMI (the P_k's entries and
   /// any slack): the solver's Newton systems are dense in them, so the time
-  /// per iteration grows like their cube (measured: 820 scalars, n = 40 with
-  /// a constant P, 8 s; 1830, n = 60, 70 s and 850 MB). A larger problem is
+  /// per iteration grows like their cube (docs/benchmarks.md, "Figures
+  /// behind defaults in the code"). A larger problem is
   /// refused before it is built (InputError naming the size and the
   /// alternatives); a constant A of any size is decided by the Lyapunov
   /// equation instead.

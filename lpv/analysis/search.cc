@@ -278,7 +278,7 @@ SearchResult SearchWith(const CertifyAt& certify_at, const MatrixFunction& A, co
                                  },
                                  // The samples move with the range: the previous
                                  // optimum is a poorer start than the default
-                                 // (measured: 0.54 s warm, 0.34 s cold, range:k).
+                                 // (docs/benchmarks.md, "Figures behind defaults").
                                  false),
                              std::min(1.0, upper), 1e-3, upper, options);
       break;

@@ -1,8 +1,10 @@
 // Plants built into a program (C++) that verification campaigns can name as
 // their "scenario" (lpv-campaign/1, docs/formats.md), beside the file-based
 // scenario "model". The library knows none by name: a plant is registered
-// by the code that provides it (the lesson's loop: lpv::lesson::RegisterLesson
-// in examples/lesson/lesson_registration.h, called by the `lpv` program), so
+// by the code that provides it, usually as the campaign part of a
+// registered plant (lpv/plant/registered_plant.h, RegisterPlant fills the
+// name, nodes and table; the lesson's loop: lpv::lesson::RegisterLesson in
+// examples/lesson/lesson_registration.h, called by the `lpv` program), so
 // campaigns, their loader and their runner branch on what a registered plant
 // declares, never on its name.
 //

@@ -46,10 +46,11 @@ int RunCertify(const Args& args) {
   const ParsedOptions parsed(args, Command("certify"));
   parsed.RequirePositional(1, "FILE");
   CheckOutputOptions(parsed, {}, {"--evidence"});
-  if (parsed.positional()[0] == "lesson") return RunCertifyLesson(parsed, args);
-  for (const char* lesson_only : {"--nodes", "--rate", "--no-search"}) {
-    if (parsed.Has(lesson_only) || parsed.Flag(lesson_only)) {
-      throw UsageError{std::string(lesson_only) + " is only for 'lpv certify lesson' (" + Usage() + ")"};
+  if (const RegisteredPlant* plant = FindPlant(parsed.positional()[0])) return RunCertifyPlant(parsed, args, *plant);
+  for (const char* plant_only : {"--nodes", "--rate", "--no-search"}) {
+    if (parsed.Has(plant_only) || parsed.Flag(plant_only)) {
+      throw UsageError{std::string(plant_only) + " is only for registered plants (" + PlantNameList() +
+                       ", as 'lpv certify lesson') (" + Usage() + ")"};
     }
   }
   const CertifySetup setup = ParseCertifySetup(parsed);

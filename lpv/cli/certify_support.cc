@@ -3,8 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "lpv/analysis/closed_loop.h"
+#include "lpv/cli/number_parsing.h"
 #include "lpv/core/error.h"
 #include "lpv/core/input_file.h"
 #include "lpv/lmi/csdp_solver.h"
@@ -186,6 +188,15 @@ void PrintCertifyReport(std::ostream& out, const std::string& name, const Certif
   if (report.frozen.nodes.size() > kShownNodes) {
     out << "  (modes at " << report.frozen.nodes.size() - kShownNodes << " more nodes in --json)\n";
   }
+}
+
+std::vector<double> ParsePlantNodes(const ParsedOptions& parsed, const RegisteredPlant& plant,
+                                    const std::string& command) {
+  const std::optional<std::string> text = parsed.Text("--nodes");
+  if (!text) return plant.default_nodes;
+  std::vector<double> nodes = ParseNumberList(command, "--nodes", *text);
+  plant.validate_nodes(nodes, command + ": --nodes '" + *text + "'");
+  return nodes;
 }
 
 }  // namespace lpv::cli

@@ -16,6 +16,7 @@
 #include "lpv/cli/option_parser.h"
 #include "lpv/lmi/lmi_solver.h"
 #include "lpv/model/lpv_model.h"
+#include "lpv/plant/registered_plant.h"
 #include "lpv/schedule/gain_table.h"
 #include "lpv/synthesis/synthesis.h"
 
@@ -51,8 +52,15 @@ struct TableLoop {
 /// polytopic model, or a model without Bu.
 TableLoop LoadTableLoop(const LpvModel& model, const std::string& model_path, const std::string& table_path);
 
-/// `lpv certify lesson ...` (certify_lesson.cc), given the parsed options.
-int RunCertifyLesson(const ParsedOptions& parsed, const Args& args);
+/// The design nodes of a registered plant's command: --nodes (a list,
+/// checked by the plant; messages name `command`, e.g. "certify lesson"), or
+/// the plant's default nodes.
+std::vector<double> ParsePlantNodes(const ParsedOptions& parsed, const RegisteredPlant& plant,
+                                    const std::string& command);
+
+/// `lpv certify PLANT ...` for a registered plant (certify_plant.cc), given
+/// the parsed options.
+int RunCertifyPlant(const ParsedOptions& parsed, const Args& args, const RegisteredPlant& plant);
 
 /// The synthesis options `lpv synthesize FILE` and `lpv synthesize lesson`
 /// share (--lyapunov, --decay with the given default, --effort, --damping,
@@ -62,8 +70,9 @@ SynthesisOptions ParseSynthesisOptions(const ParsedOptions& parsed, double defau
 /// The "region" object of their JSON output.
 nlohmann::ordered_json RegionJson(const RegionCheck& region);
 
-/// `lpv synthesize lesson ...` (synthesize_lesson.cc), given the parsed options.
-int RunSynthesizeLesson(const ParsedOptions& parsed);
+/// `lpv synthesize PLANT ...` for a registered plant (synthesize_plant.cc),
+/// given the parsed options.
+int RunSynthesizePlant(const ParsedOptions& parsed, const RegisteredPlant& plant);
 
 /// One channel's margins as JSON: "closed_loop_stable",
 /// "open_loop_unstable_poles", "gain_margin", "lower_gain_margin",

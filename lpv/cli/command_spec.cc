@@ -87,7 +87,7 @@ const std::map<std::string, OptionSpec>& Catalogue() {
     add(Text("--table", "T.json", "an lpv-gain-table/1 file: the loop is A - Bu K with K interpolated as the runtime does"));
     add(Text("--evidence", "DIR", "write an evidence package (inputs with SHA-256, settings, versions, certificate) "
                                   "for `lpv verify DIR`"));
-    add(Text("--nodes", "LIST", "the lesson's design nodes, comma-separated, increasing, in [0, 1] (e.g. 0,0.5,1)"));
+    add(Text("--nodes", "LIST", "a registered plant's design nodes, comma-separated, increasing, inside its envelope (lesson: in [0, 1], e.g. 0,0.5,1)"));
     add(Number("--rate", "NU", "rate bound |d rho/dt| <= NU [1/s]", 0.0, 1e6));
     add(Flag("--no-search", "certify at the given rate only, without searching the largest certified rate"));
     add(Text("--over", "TARGET",
@@ -166,18 +166,18 @@ std::vector<CommandSpec> MakeCommands() {
   {
     CommandSpec c{"certify",
                   {"FILE [--table T.json] [options]",
-                   "lesson [--nodes LIST | --table T.json] [--rate NU] [--no-search] [options]"},
+                   "PLANT [--nodes LIST | --table T.json] [--rate NU] [--no-search] [options]"},
                   "Stability of dx/dt = A(rho) x over the whole parameter set at the file's rate bounds, with a "
                   "verified Lyapunov certificate of the class given (poorer classes nested unless --no-nested); "
-                  "with --table, of the interpolated closed loop A - Bu K, with its loop margins. 'lesson': the "
-                  "lesson's gain table, with the largest certified rate per class.",
+                  "with --table, of the interpolated closed loop A - Bu K, with its loop margins. PLANT, a "
+                  "registered plant ('lesson'): its gain table's loop, with the largest certified rate per class.",
                   CertifyFamily()};
     for (CommandOption o : {Opt("--table", "", "an lpv-gain-table/1 file: certify A - Bu K with K interpolated "
-                                               "as the runtime does (with 'lesson': the lesson's loop with this "
+                                               "as the runtime does (with PLANT: the plant's loop with this "
                                                "table)"),
-                            Opt("--evidence"), Opt("--nodes", "0,0.5,1", "(lesson) the design nodes"),
-                            Opt("--rate", lesson_rate, "(lesson) the schedule's rate bound [1/s]"),
-                            Opt("--no-search", "", "(lesson) certify at --rate only"), Opt("--quiet"),
+                            Opt("--evidence"), Opt("--nodes", "0,0.5,1", "(PLANT) the design nodes (lesson's default)"),
+                            Opt("--rate", lesson_rate, "(PLANT) the schedule's rate bound [1/s] (lesson's default)"),
+                            Opt("--no-search", "", "(PLANT) certify at --rate only"), Opt("--quiet"),
                             Opt("--json")}) {
       c.options.push_back(o);
     }
@@ -213,11 +213,11 @@ std::vector<CommandSpec> MakeCommands() {
   }
   {
     const FalsifyOptions f;
-    CommandSpec c{"falsify", {"FILE|lesson [--table T.json] [--rate NU] [--horizon T] [options]"},
+    CommandSpec c{"falsify", {"FILE|PLANT [--table T.json] [--rate NU] [--horizon T] [options]"},
                   "Search admissible schedules (periodic, at the rate bounds) for one along which "
                   "dx/dt = A(rho(t)) x grows; the Floquet growth rate of the winner is confirmed with CVODE. "
-                  "Nonlinear loops: 'lesson' and lpv-nonlinear/1 files.",
-                  {Opt("--table", "", "an lpv-gain-table/1 file (problem files and 'lesson')"),
+                  "Nonlinear loops: registered plants ('lesson') and lpv-nonlinear/1 files.",
+                  {Opt("--table", "", "an lpv-gain-table/1 file (problem files and registered plants)"),
                    Opt("--rate", "the file's rate bounds", "one rate bound for every parameter [1/s]"),
                    Opt("--horizon", "chosen from the growth rate"), Opt("--waypoints", N(f.max_waypoints)),
                    Opt("--starts", N(f.random_starts)), Opt("--seed", N(static_cast<double>(f.seed))),
@@ -229,10 +229,10 @@ std::vector<CommandSpec> MakeCommands() {
   }
   {
     const RateBracketOptions r;
-    CommandSpec c{"rates", {"FILE|lesson [--table T.json] [--classes 'C1;C2;...'] [--tol T] [options]"},
+    CommandSpec c{"rates", {"FILE|PLANT [--table T.json] [--classes 'C1;C2;...'] [--tol T] [options]"},
                   "Per Lyapunov class, the largest certified rate bound and the smallest rate bound at which a "
                   "destabilising schedule is found; a certified rate at or above a falsified one is flagged.",
-                  {Opt("--table"), Opt("--classes", "constant;affine;poly:2"), Opt("--nodes", "0,0.5,1", "(lesson) the design nodes"),
+                  {Opt("--table"), Opt("--classes", "constant;affine;poly:2"), Opt("--nodes", "0,0.5,1", "(PLANT) the design nodes (lesson's default)"),
                    Opt("--tol", N(r.search.tolerance)), Opt("--solver", "ipopt"),
                    Opt("--csv", "", "write both searches' history"), Opt("--quiet"), Opt("--json")}};
     commands.push_back(c);
@@ -250,16 +250,16 @@ std::vector<CommandSpec> MakeCommands() {
     const SynthesisOptions s;
     CommandSpec c{"synthesize",
                   {"FILE [--lyapunov C] [--decay A] [--l2] [--table-out T.json] [options]",
-                   "lesson [--nodes LIST] [--rate NU] [options]"},
+                   "PLANT [--nodes LIST] [--rate NU] [options]"},
                   "State feedback u = -K(rho) x by LMIs, tabulated at the nodes (or vertices), and the tabulated "
-                  "loop certified as the runtime interpolates it. 'lesson': the lesson's plant end to end, "
-                  "simulated beside the lesson's table (CVODE).",
-                  {Opt("--lyapunov", "constant"), Opt("--decay", "0 (lesson: 1)"), Opt("--effort", N(s.effort_bound)),
+                  "loop certified as the runtime interpolates it. PLANT, a registered plant ('lesson'): end to "
+                  "end on its linearisation, simulated beside the plant's own table (CVODE).",
+                  {Opt("--lyapunov", "constant"), Opt("--decay", "0 (PLANT: 1)"), Opt("--effort", N(s.effort_bound)),
                    Opt("--damping", "none"), Opt("--max-frequency", "none"), Opt("--l2"),
                    Opt("--polya", N(s.polya_order), "(polytopes) Polya order of the vertex conditions"),
                    Opt("--table-out"), Opt("--evidence"), Opt("--solver", "ipopt"),
-                   Opt("--nodes", "0,0.5,1", "(lesson) the design nodes"),
-                   Opt("--rate", lesson_rate, "(lesson) the schedule's rate bound [1/s]"), Opt("--json")}};
+                   Opt("--nodes", "0,0.5,1", "(PLANT) the design nodes (lesson's default)"),
+                   Opt("--rate", lesson_rate, "(PLANT) the schedule's rate bound [1/s] (lesson's default)"), Opt("--json")}};
     commands.push_back(c);
   }
   {
@@ -276,15 +276,16 @@ std::vector<CommandSpec> MakeCommands() {
   }
   {
     const CvodeOptions cvode;
-    CommandSpec c{"simulate", {"lesson [--nodes LIST | --table T.json] [--integrator rk4|cvode] [--dt DT] [options]"},
-                  "The lesson's scheduled second-order axis as a sampled-data loop through the library's runtime "
-                  "(conditioner, gain table, scheduled controller), with metrics and an optional CSV trace.",
+    CommandSpec c{"simulate", {"PLANT [--nodes LIST | --table T.json] [--integrator rk4|cvode] [--dt DT] [options]"},
+                  "A registered plant's scenario ('lesson': the lesson's scheduled second-order axis) as a "
+                  "sampled-data loop through the library's runtime (conditioner, gain table, scheduled "
+                  "controller), with metrics and an optional CSV trace.",
                   {Opt("--nodes", "0,0.5,1", "the design nodes"),
                    Opt("--table", "", "simulate with this lpv-gain-table/1 table instead of the node design"),
-                   Opt("--integrator", "rk4"), Opt("--dt", N(lesson::kDefaultDt)),
-                   Opt("--duration", N(lesson::kDefaultDuration)), Opt("--rtol", N(cvode.rtol), "(cvode) relative tolerance"),
+                   Opt("--integrator", "rk4"), Opt("--dt", N(lesson::kDefaultDt), "control sample period [s] (lesson's default)"),
+                   Opt("--duration", N(lesson::kDefaultDuration), "final time [s] (lesson's default)"), Opt("--rtol", N(cvode.rtol), "(cvode) relative tolerance"),
                    Opt("--atol", N(cvode.atol), "(cvode) absolute tolerance"),
-                   Opt("--csv", "", "write the trace with the lesson's columns"), Opt("--json")}};
+                   Opt("--csv", "", "write the trace with the plant's columns"), Opt("--json")}};
     commands.push_back(c);
   }
   for (const CommandSpec& c : commands) {

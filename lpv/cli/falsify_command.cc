@@ -15,11 +15,12 @@
 // --csv writes t, the coordinates, |x| and x at the same rows. Exit status 0
 // whether or not a schedule is found; 2 for bad usage or input.
 //
-// `lpv falsify lesson [--table T.json] [--rate NU] [--amplitudes A1,A2,...]
-// ...`: the lesson's nonlinear scheduled loop (the axis with its cubic term,
-// the table's feedback with |u| <= 8; default table: the lesson's design,
-// default rate 0.9) with rho(t) chosen by the search within |rho'| <= NU
-// (lpv::FalsifyNonlinear: the schedule of the linearisation, then the
+// `lpv falsify PLANT [--table T.json] [--rate NU] [--amplitudes A1,A2,...]
+// ...`: a registered plant's nonlinear scheduled loop (`lesson`: the axis
+// with its cubic term, the table's feedback with |u| <= 8; default table:
+// the plant's design, default rate the plant's bound, 0.9 for the lesson)
+// with rho(t) chosen by the search within |rho'| <= NU
+// (lpv::FalsifyPlant: the schedule of the linearisation, then the
 // nonlinear loop simulated from each amplitude; with --refine N, the
 // schedule optimised on the nonlinear loop by N simulations per amplitude).
 // --json prints "found", "growth_rate" (the largest nonlinear one),
@@ -49,10 +50,7 @@
 #include "lpv/schedule/gain_table.h"
 #include "lpv/sim/csv_writer.h"
 #include "lpv/cli/number_parsing.h"
-#include "examples/lesson/lesson_axis.h"
-#include "examples/lesson/lesson_design.h"
-#include "examples/lesson/lesson_falsify.h"
-#include "examples/lesson/lesson_lpv.h"
+#include "lpv/plant/plant_workflows.h"
 
 namespace lpv::cli {
 
@@ -73,7 +71,7 @@ nlohmann::ordered_json Rows(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-// Prints a nonlinear falsification (the lesson's loop or a file's): --csv,
+// Prints a nonlinear falsification (a registered plant's loop or a file's): --csv,
 // --json or one line.
 int ReportNonlinear(const ParsedOptions& parsed, const NonlinearFalsifyReport& r, double rate,
                     const std::string& title, const std::vector<std::string>& state_names) {
@@ -126,29 +124,27 @@ NonlinearFalsifyOptions NonlinearOptions(const ParsedOptions& parsed, const Fals
   return options;
 }
 
-// `lpv falsify lesson ...`.
-int RunFalsifyLesson(const ParsedOptions& parsed, FalsifyOptions search) {
-  if (std::isnan(search.rate)) search.rate = lesson::kScheduleRateLimit;
+// `lpv falsify PLANT ...`.
+int RunFalsifyPlant(const ParsedOptions& parsed, FalsifyOptions search, const RegisteredPlant& plant) {
+  if (std::isnan(search.rate)) search.rate = plant.default_rate;
   const NonlinearFalsifyOptions options = NonlinearOptions(parsed, search);
   std::shared_ptr<const GainTable> table;
-  std::string subject = "the lesson's table";
+  std::string subject = "the " + plant.design_name;
   if (const auto path = parsed.Text("--table")) {
     table = std::make_shared<const GainTable>(GainTable::Load(*path));
     subject = "table '" + *path + "'";
   } else {
-    table = std::make_shared<const GainTable>(lesson::MakeLessonGainTable(lesson::DefaultLessonNodes()));
+    table = std::make_shared<const GainTable>(plant.design_table(plant.default_nodes));
   }
-  const NonlinearLoop loop = lesson::LessonNonlinearLoop(table);
-  const ScheduleSpace space = ScheduleSpace::FromParameters(lesson::LessonParameters(search.rate, {0.0, 1.0}), search.rate);
-  const NonlinearFalsifyReport r = FalsifyNonlinear(loop, space, options);
+  const NonlinearFalsifyReport r = FalsifyPlant(plant, table, options);
   std::ostringstream title;
-  title << "falsify lesson (" << subject << ", |rho'| <= " << search.rate << ")";
-  return ReportNonlinear(parsed, r, search.rate, title.str(), {"position", "rate"});
+  title << "falsify " << plant.name << " (" << subject << ", |rho'| <= " << search.rate << ")";
+  return ReportNonlinear(parsed, r, search.rate, title.str(), plant.state_names);
 }
 
 // `lpv falsify FILE ...` for an lpv-nonlinear/1 file.
 int RunFalsifyNonlinearFile(const ParsedOptions& parsed, const NonlinearProblem& problem, const FalsifyOptions& search) {
-  if (parsed.Has("--table")) throw UsageError{"--table applies to lpv-problem/1 files and 'lesson'\n" + Usage()};
+  if (parsed.Has("--table")) throw UsageError{"--table applies to lpv-problem/1 files and registered plants\n" + Usage()};
   const NonlinearFalsifyOptions options = NonlinearOptions(parsed, search);
   const ScheduleSpace space = ScheduleSpace::FromParameters(problem.parameters, search.rate);
   const NonlinearFalsifyReport r = FalsifyNonlinear(problem.Loop(), space, options);
@@ -159,7 +155,7 @@ int RunFalsifyNonlinearFile(const ParsedOptions& parsed, const NonlinearProblem&
 
 int RunFalsify(const Args& args) {
   const ParsedOptions parsed(args, Command("falsify"));
-  parsed.RequirePositional(1, "FILE or lesson");
+  parsed.RequirePositional(1, "FILE or PLANT");
   CheckOutputOptions(parsed, {"--csv"});
   FalsifyOptions options;
   options.progress = StderrProgress(parsed, "falsify");
@@ -169,11 +165,11 @@ int RunFalsify(const Args& args) {
   options.random_starts = static_cast<int>(parsed.Integer("--starts").value_or(options.random_starts));
   options.seed = static_cast<std::uint64_t>(parsed.Integer("--seed").value_or(1));
   const std::string file = parsed.positional()[0];
-  if (file == "lesson") return RunFalsifyLesson(parsed, options);
+  if (const RegisteredPlant* plant = FindPlant(file)) return RunFalsifyPlant(parsed, options, *plant);
   const std::string text = ReadInputFile(file, "problem file");
   if (IsNonlinearProblemText(text)) return RunFalsifyNonlinearFile(parsed, ParseNonlinearProblem(text, file), options);
   if (parsed.Has("--amplitudes") || parsed.Has("--refine")) {
-    throw UsageError{"--amplitudes and --refine apply to nonlinear loops ('lesson', lpv-nonlinear/1 files) only\n" +
+    throw UsageError{"--amplitudes and --refine apply to nonlinear loops (registered plants, lpv-nonlinear/1 files) only\n" +
                      Usage()};
   }
   const LpvProblem problem = ParseProblem(text, file);

@@ -11,6 +11,7 @@
 #include "lpv/cli/commands.h"
 #include "lpv/core/build_info.h"
 #include "lpv/core/error.h"
+#include "lpv/plant/registered_plant.h"
 #include "examples/lesson/lesson_registration.h"
 
 namespace {
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
     for (const std::string& a : args) {
       names_an_argument = names_an_argument || (a.size() >= 3 && a[0] != '-' && what.find(a) != std::string::npos);
     }
-    if (!names_an_argument && !args.empty() && !args[0].empty() && args[0][0] != '-' && args[0] != "lesson" &&
+    if (!names_an_argument && !args.empty() && !args[0].empty() && args[0][0] != '-' && !lpv::FindPlant(args[0]) &&
         args[0] != "merge" && std::ifstream(args[0]).good()) {
       what = args[0] + ": " + what;
     }

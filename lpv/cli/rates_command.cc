@@ -1,9 +1,10 @@
-// `lpv rates FILE|lesson [--table T.json] [--classes 'C1;C2;...'] [--nodes 0,0.5,1]
+// `lpv rates FILE|PLANT [--table T.json] [--classes 'C1;C2;...'] [--nodes 0,0.5,1]
 //  [--tol T] [--solver ipopt|csdp] [--csv FILE] [--json]`: for each Lyapunov class the
 // largest certified rate bound, and the smallest rate bound at which the
 // falsifier finds a destabilising schedule (lpv::RateBrackets). Classes are
 // separated by ';' (basis functions contain commas); default constant,
-// affine, poly:2. `lesson` brackets the lesson's interpolated table; FILE
+// affine, poly:2. A registered plant (`lesson`) brackets the interpolated
+// loop of its design table at --nodes; FILE
 // with --table the closed loop A - Bu K of the file's plant and the gain
 // table as the runtime interpolates it (as `lpv certify FILE --table`).
 //
@@ -32,9 +33,7 @@
 #include "lpv/core/error.h"
 #include "lpv/falsify/rate_brackets.h"
 #include "lpv/model/problem_file.h"
-#include "examples/lesson/lesson_axis.h"
-#include "examples/lesson/lesson_design.h"
-#include "examples/lesson/lesson_lpv.h"
+#include "lpv/plant/plant_workflows.h"
 
 namespace lpv::cli {
 
@@ -80,7 +79,7 @@ void WriteHistory(const std::string& path, const RateBracketReport& r) {
 
 int RunRates(const Args& args) {
   const ParsedOptions parsed(args, Command("rates"));
-  parsed.RequirePositional(1, "FILE or lesson");
+  parsed.RequirePositional(1, "FILE or PLANT");
   CheckOutputOptions(parsed, {"--csv"});
   RateBracketOptions options;
   options.progress = StderrProgress(parsed, "rates");
@@ -92,20 +91,18 @@ int RunRates(const Args& args) {
   const std::string subject = parsed.positional()[0];
   RateBracketReport r;
   std::string name = subject;
-  if (subject == "lesson" && parsed.Has("--table")) {
+  const RegisteredPlant* plant = FindPlant(subject);
+  if (plant && parsed.Has("--table")) {
     throw UsageError{"--table applies to a FILE only\n" + Usage()};
   }
-  if (subject == "lesson") {
-    std::vector<double> nodes = lesson::DefaultLessonNodes();
-    if (auto text = parsed.Text("--nodes")) {
-      nodes = ParseNumberList("rates lesson", "--nodes", *text);
-      lesson::ValidateLessonNodes(nodes, "rates lesson: --nodes '" + *text + "'");
-    }
-    const MatrixFunctionPtr closed = lesson::LessonClosedLoop(lesson::MakeLessonGainTable(nodes));
-    r = RateBrackets(*closed, lesson::LessonParameters(lesson::kScheduleRateLimit, nodes), *solver, options);
-    name = "the lesson's table";
+  if (plant) {
+    const std::vector<double> nodes = ParsePlantNodes(parsed, *plant, "rates " + plant->name);
+    r = PlantRateBrackets(*plant, plant->design_table(nodes), plant->default_rate, *solver, options);
+    name = "the " + plant->design_name;
   } else {
-    if (parsed.Has("--nodes")) throw UsageError{"--nodes applies to 'lesson' only\n" + Usage()};
+    if (parsed.Has("--nodes")) {
+      throw UsageError{"--nodes applies to registered plants (" + PlantNameList() + ") only\n" + Usage()};
+    }
     const LpvProblem problem = LoadProblemFile(subject);
     if (auto table_path = parsed.Text("--table")) {
       const GainTable table = GainTable::Load(*table_path);

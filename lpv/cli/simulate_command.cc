@@ -1,9 +1,10 @@
-// `lpv simulate lesson [--nodes 0,0.5,1 | --table T.json] [--integrator rk4|cvode]
-//  [--dt 0.002] [--duration 40] [--csv FILE] [--json] [--rtol 1e-8] [--atol 1e-10]`
-// (docs/formats.md): runs the lesson's
-// scenario through the lpv runtime and prints its metrics; with --table, with
-// that gain table (one axis rho, K 1 x 2, Kr 1 x 1, e.g. from `lpv synthesize
-// lesson --table-out`) instead of the pole-placement design.
+// `lpv simulate PLANT [--nodes LIST | --table T.json] [--integrator rk4|cvode]
+//  [--dt DT] [--duration T] [--csv FILE] [--json] [--rtol 1e-8] [--atol 1e-10]`
+// (docs/formats.md): runs a registered plant's scenario (`lesson`: the
+// lesson's §10 loop, dt 0.002 s, 40 s) through the lpv runtime and prints
+// its metrics; with --table, with that gain table (for the lesson one axis
+// rho, K 1 x 2, Kr 1 x 1, e.g. from `lpv synthesize lesson --table-out`)
+// instead of the plant's design.
 //
 // Exit status 0 whenever the simulation ran, also when the integration
 // failed part-way (then `status` is integration_failed, with the failure
@@ -24,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "lpv/cli/certify_support.h"
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
 #include "lpv/cli/output_path.h"
@@ -34,13 +36,11 @@
 #include "lpv/sim/csv_writer.h"
 #include "lpv/sim/cvode_factory.h"
 #include "lpv/sim/rk4_integrator.h"
-#include "examples/lesson/lesson_scenario.h"
+#include "lpv/plant/registered_plant.h"
 
 namespace lpv::cli {
 
 namespace {
-
-constexpr const char* kSource = "simulate lesson";
 
 // Largest number of samples N + 1 of a run: bounds the run time (about 6 s
 // with RK4, several minutes with CVODE).
@@ -55,7 +55,9 @@ constexpr double kMaxCsvSamples = 5e6;
 std::string Text(double value) { return nlohmann::json(value).dump(); }
 
 struct SimulateArgs {
-  lesson::LessonScenarioOptions scenario;
+  const RegisteredPlant* plant = nullptr;
+  std::string source;  ///< "simulate lesson", for messages
+  PlantSimulationRequest scenario;
   std::string integrator = "rk4";
   std::optional<double> rtol;
   std::optional<double> atol;
@@ -63,22 +65,23 @@ struct SimulateArgs {
   bool json = false;
 };
 
-std::vector<double> ParseNodes(const std::string& text) {
-  std::vector<double> nodes = ParseNumberList(kSource, "--nodes", text);
-  lesson::ValidateLessonNodes(nodes, std::string(kSource) + ": --nodes '" + text + "'");
-  return nodes;
-}
 
 SimulateArgs Parse(const Args& args) {
   const ParsedOptions options(args, Command("simulate"));
-  if (options.positional().empty()) throw UsageError{"missing problem name (known: lesson)"};
-  if (options.positional()[0] != "lesson") {
-    throw UsageError{"unknown problem '" + options.positional()[0] + "' (known: lesson)"};
-  }
-  options.RequirePositional(1, "the problem name");
+  if (options.positional().empty()) throw UsageError{"missing plant name (known: " + PlantNameList() + ")"};
   SimulateArgs parsed;
+  parsed.plant = FindPlant(options.positional()[0]);
+  if (!parsed.plant) {
+    throw UsageError{"unknown plant '" + options.positional()[0] + "' (known: " + PlantNameList() + ")"};
+  }
+  options.RequirePositional(1, "the plant name");
+  const RegisteredPlant& plant = *parsed.plant;
+  parsed.source = "simulate " + plant.name;
+  const std::string& kSource = parsed.source;
+  parsed.scenario.nodes = ParsePlantNodes(options, plant, kSource);
+  parsed.scenario.dt = plant.default_dt;
+  parsed.scenario.duration = plant.default_duration;
   parsed.json = options.Flag("--json");
-  if (auto text = options.Text("--nodes")) parsed.scenario.nodes = ParseNodes(*text);
   if (auto text = options.Text("--integrator")) parsed.integrator = *text;
   if (auto dt = options.Number("--dt")) parsed.scenario.dt = *dt;
   if (auto duration = options.Number("--duration")) parsed.scenario.duration = *duration;
@@ -128,16 +131,16 @@ std::unique_ptr<Integrator> MakeIntegrator(const SimulateArgs& args, CvodeOption
     // Name the command-line option, not only the options struct field.
     const std::string option = error.find("rtol") != std::string::npos ? "--rtol" : "--atol";
     const double value = option == "--rtol" ? cvode->rtol : cvode->atol;
-    ThrowInputError(kSource, option, "must be positive (and rtol < 1)", Text(value));
+    ThrowInputError(args.source, option, "must be positive (and rtol < 1)", Text(value));
   }
   return MakeCvodeIntegrator(*cvode);
 }
 
 // Time of the last sample t_N = N dt of the run asked for [s].
-double FinalTime(const lesson::LessonScenario& scenario) {
+double FinalTime(const SimulateArgs& args) {
   SimulationOptions options;
-  options.dt = scenario.options().dt;
-  options.duration = scenario.options().duration;
+  options.dt = args.scenario.dt;
+  options.duration = args.scenario.duration;
   return options.final_time();
 }
 
@@ -146,12 +149,38 @@ double FailureTime(const SimulateArgs& args, const SimulationResult& result) {
   return static_cast<double>(result.failed_sample) * args.scenario.dt;
 }
 
-void PrintHuman(const SimulateArgs& args, const lesson::LessonScenario& scenario,
-                const SimulationResult& result, const Integrator& integrator) {
-  std::printf("lesson axis: integrator %s, dt %s s, duration %s s, final time %s s, %zu samples\n",
-              args.integrator.c_str(), Text(args.scenario.dt).c_str(),
-              Text(args.scenario.duration).c_str(), Text(FinalTime(scenario)).c_str(),
-              result.metrics.samples);
+// The gains of node i of the table that ran, named as the output shows them:
+// the axes (rho), then K row-major (k1, k2, ... for one input; k<row>_<col>
+// otherwise), then Kr (kr for one entry; kr<row>_<col> otherwise).
+std::vector<std::pair<std::string, double>> NodeGains(const GainTable& table, std::size_t i) {
+  std::vector<std::pair<std::string, double>> out;
+  const Eigen::VectorXd rho = table.grid().Point(i);
+  for (std::size_t j = 0; j < table.grid().dims(); ++j) {
+    out.emplace_back(table.grid().axis(j).name, rho(static_cast<Eigen::Index>(j)));
+  }
+  const GainNode& node = table.node(i);
+  for (Eigen::Index r = 0; r < node.K.rows(); ++r) {
+    for (Eigen::Index c = 0; c < node.K.cols(); ++c) {
+      out.emplace_back(node.K.rows() == 1 ? "k" + std::to_string(c + 1)
+                                          : "k" + std::to_string(r + 1) + "_" + std::to_string(c + 1),
+                       node.K(r, c));
+    }
+  }
+  for (Eigen::Index r = 0; r < node.Kr.rows(); ++r) {
+    for (Eigen::Index c = 0; c < node.Kr.cols(); ++c) {
+      out.emplace_back(node.Kr.size() == 1 ? std::string("kr")
+                                           : "kr" + std::to_string(r + 1) + "_" + std::to_string(c + 1),
+                       node.Kr(r, c));
+    }
+  }
+  return out;
+}
+
+void PrintHuman(const SimulateArgs& args, const PlantSimulation& run, const Integrator& integrator) {
+  const SimulationResult& result = run.result;
+  std::printf("%s: integrator %s, dt %s s, duration %s s, final time %s s, %zu samples\n",
+              args.plant->title.c_str(), args.integrator.c_str(), Text(args.scenario.dt).c_str(),
+              Text(args.scenario.duration).c_str(), Text(FinalTime(args)).c_str(), result.metrics.samples);
   if (result.status == SimulationStatus::kCompleted) {
     std::printf("Status: completed\n");
   } else {
@@ -161,8 +190,14 @@ void PrintHuman(const SimulateArgs& args, const lesson::LessonScenario& scenario
                 *integrator.last_solver_message() != '\0' ? ": " : "",
                 integrator.last_solver_message(), result.metrics.samples);
   }
-  for (const lesson::LessonNodeGains& node : scenario.node_gains()) {
-    std::printf("node rho=%.6f: k1=%.6f, k2=%.6f, kr=%.6f\n", node.rho, node.k1, node.k2, node.kr);
+  for (std::size_t i = 0; i < run.table->grid().size(); ++i) {
+    const std::vector<std::pair<std::string, double>> gains = NodeGains(*run.table, i);
+    const std::size_t axes = run.table->grid().dims();
+    std::printf("node");
+    for (std::size_t k = 0; k < gains.size(); ++k) {
+      std::printf("%s%s=%.6f", k == 0 ? " " : (k == axes ? ": " : ", "), gains[k].first.c_str(), gains[k].second);
+    }
+    std::printf("\n");
   }
   const TrackingMetrics& m = result.metrics;
   std::printf("RMS tracking error: %.6f\n", m.rms_error);
@@ -175,11 +210,11 @@ void PrintHuman(const SimulateArgs& args, const lesson::LessonScenario& scenario
   std::printf("Schedule holding last valid value: %.6f s\n", m.holding_time);
 }
 
-nlohmann::json ToJson(const SimulateArgs& args, const CvodeOptions& cvode,
-                      const lesson::LessonScenario& scenario, const SimulationResult& result,
+nlohmann::json ToJson(const SimulateArgs& args, const CvodeOptions& cvode, const PlantSimulation& run,
                       const Integrator& integrator) {
+  const SimulationResult& result = run.result;
   nlohmann::json out;
-  out["problem"] = "lesson";
+  out["problem"] = args.plant->name;
   out["integrator"] = args.integrator;
   if (args.integrator == "cvode") {
     out["rtol"] = cvode.rtol;
@@ -187,7 +222,7 @@ nlohmann::json ToJson(const SimulateArgs& args, const CvodeOptions& cvode,
   }
   out["dt"] = args.scenario.dt;
   out["duration"] = args.scenario.duration;
-  out["final_time"] = FinalTime(scenario);
+  out["final_time"] = FinalTime(args);
   out["samples"] = result.metrics.samples;
   if (result.status == SimulationStatus::kCompleted) {
     out["status"] = "completed";
@@ -198,8 +233,10 @@ nlohmann::json ToJson(const SimulateArgs& args, const CvodeOptions& cvode,
     out["solver_message"] = integrator.last_solver_message();
   }
   nlohmann::json nodes = nlohmann::json::array();
-  for (const lesson::LessonNodeGains& node : scenario.node_gains()) {
-    nodes.push_back({{"rho", node.rho}, {"k1", node.k1}, {"k2", node.k2}, {"kr", node.kr}});
+  for (std::size_t i = 0; i < run.table->grid().size(); ++i) {
+    nlohmann::json node = nlohmann::json::object();
+    for (const auto& [name, value] : NodeGains(*run.table, i)) node[name] = value;
+    nodes.push_back(node);
   }
   out["nodes"] = nodes;
   const TrackingMetrics& m = result.metrics;
@@ -221,9 +258,10 @@ nlohmann::json ToJson(const SimulateArgs& args, const CvodeOptions& cvode,
 
 // Runs the scenario and writes the CSV to the already opened `csv` (when
 // csv_path is set); prints the results.
-int RunAndReport(const SimulateArgs& parsed, const CvodeOptions& cvode,
-                 lesson::LessonScenario& scenario, Integrator& integrator, std::ofstream& csv) {
-  const SimulationResult result = scenario.Run(integrator);
+int RunAndReport(const SimulateArgs& parsed, const CvodeOptions& cvode, Integrator& integrator,
+                 std::ofstream& csv) {
+  const PlantSimulation run = parsed.plant->simulate(parsed.scenario, integrator);
+  const SimulationResult& result = run.result;
   if (result.status != SimulationStatus::kCompleted) {
     const std::string message = integrator.last_solver_message();
     std::cerr << "lpv simulate: integration failed in the interval starting at t = "
@@ -233,14 +271,14 @@ int RunAndReport(const SimulateArgs& parsed, const CvodeOptions& cvode,
   }
   if (!parsed.csv_path.empty()) {
     // The samples recorded, also on failure (up to the failed interval).
-    WriteCsv(csv, lesson::LessonCsvTable(result.trace), 12);
+    WriteCsv(csv, parsed.plant->trace_csv(result.trace), 12);
     csv.close();
-    if (!csv) ThrowInputError(kSource, "--csv", "error while writing the file", parsed.csv_path);
+    if (!csv) ThrowInputError(parsed.source, "--csv", "error while writing the file", parsed.csv_path);
   }
   if (parsed.json) {
-    std::cout << ToJson(parsed, cvode, scenario, result, integrator).dump(2) << "\n";
+    std::cout << ToJson(parsed, cvode, run, integrator).dump(2) << "\n";
   } else {
-    PrintHuman(parsed, scenario, result, integrator);
+    PrintHuman(parsed, run, integrator);
     if (!parsed.csv_path.empty()) std::printf("Wrote %s\n", parsed.csv_path.c_str());
   }
   return 0;
@@ -253,12 +291,11 @@ int RunSimulate(const Args& args) {
   parsed.scenario.record = !parsed.csv_path.empty();
   CvodeOptions cvode;
   std::unique_ptr<Integrator> integrator = MakeIntegrator(parsed, &cvode);
-  lesson::LessonScenario scenario(parsed.scenario);
 
-  // The run keeps the lesson's N = llround(T / dt): say so when the last
-  // sample is not at T.
+  // The run keeps the sampled loop's N = llround(T / dt): say so when the
+  // last sample is not at T.
   const double duration = parsed.scenario.duration;
-  const double final_time = FinalTime(scenario);
+  const double final_time = FinalTime(parsed);
   if (std::abs(final_time - duration) > 1e-9 * std::max(1.0, duration)) {
     std::cerr << "lpv simulate: warning: --duration " << Text(duration)
               << " is not a multiple of --dt " << Text(parsed.scenario.dt)
@@ -272,11 +309,11 @@ int RunSimulate(const Args& args) {
   if (!parsed.csv_path.empty()) {
     csv.open(parsed.csv_path);
     if (!csv) {
-      ThrowInputError(kSource, "--csv", "cannot create the file for writing", parsed.csv_path);
+      ThrowInputError(parsed.source, "--csv", "cannot create the file for writing", parsed.csv_path);
     }
   }
   try {
-    return RunAndReport(parsed, cvode, scenario, *integrator, csv);
+    return RunAndReport(parsed, cvode, *integrator, csv);
   } catch (...) {
     if (!parsed.csv_path.empty()) {  // do not leave an empty or partial file behind
       csv.close();

@@ -3,8 +3,8 @@
 // lpv-problem/1 file with Bu (lpv::SynthesizeModel): the synthesis LMI at
 // the nodes, K tabulated there, a dense check of the design with P = Y^-1,
 // and the certification of the loop the runtime will run (the table
-// interpolated). `lpv synthesize lesson` is the lesson end to end
-// (synthesize_lesson.cc). --table-out writes the gain table for the runtime (and for
+// interpolated). `lpv synthesize PLANT` is a registered plant end to end
+// (synthesize_plant.cc; `lesson`). --table-out writes the gain table for the runtime (and for
 // `lpv certify FILE --table T.json`); --evidence DIR packages the
 // tabulated loop's certificate with the model and the table (lpv verify DIR
 // re-checks it). --l2 designs for the smallest bound
@@ -119,18 +119,18 @@ void PrintGains(std::ostream& out, const SynthesisReport& r, const LpvModel& mod
 int RunSynthesize(const Args& args) {
   const ParsedOptions parsed(args, Command("synthesize"));
   CheckOutputOptions(parsed, {"--table-out"}, {"--evidence"});
-  parsed.RequirePositional(1, "FILE or lesson");
-  if (parsed.positional()[0] == "lesson") {
+  parsed.RequirePositional(1, "FILE or PLANT");
+  if (const RegisteredPlant* plant = FindPlant(parsed.positional()[0])) {
     if (parsed.Flag("--l2")) throw UsageError{"--l2 needs a problem file with the channel w -> z (B, C)\n" + Usage()};
     if (parsed.Has("--evidence")) {
-      throw UsageError{"--evidence applies to problem files (for the lesson: save the table with --table-out and run "
-                       "lpv certify on it)\n" + Usage()};
+      throw UsageError{"--evidence applies to problem files (for a registered plant: save the table with --table-out "
+                       "and run lpv certify on it)\n" + Usage()};
     }
     if (parsed.Has("--polya")) throw UsageError{"--polya applies to polytopic problem files\n" + Usage()};
-    return RunSynthesizeLesson(parsed);
+    return RunSynthesizePlant(parsed, *plant);
   }
   if (parsed.Has("--nodes") || parsed.Has("--rate")) {
-    throw UsageError{"--nodes and --rate apply to 'lesson' only\n" + Usage()};
+    throw UsageError{"--nodes and --rate apply to registered plants (" + PlantNameList() + ") only\n" + Usage()};
   }
   SynthesisOptions options = ParseSynthesisOptions(parsed, 0.0);
   options.l2 = parsed.Flag("--l2");

@@ -3,7 +3,7 @@
 // DIR`: the synthesised table's certificate) without solving any LMI
 // (lpv::ReadEvidence checks every file's SHA-256; lpv::RecheckEvidence
 // re-checks the recorded certificate against the system rebuilt from the
-// copied model file, or from the lesson's copied gain table).
+// copied model file, or from a registered plant's copied gain table, `lesson`).
 //
 // Prints "verified: ..." or "NOT verified: ..."; --json prints "verified"
 // (bool), "summary", "recorded_verdict", "recorded_margin", "margin"
@@ -33,7 +33,7 @@
 #include "lpv/core/sha256.h"
 #include "lpv/model/problem_file.h"
 #include "lpv/schedule/gain_table.h"
-#include "examples/lesson/lesson_lpv.h"
+#include "lpv/plant/plant_workflows.h"
 
 namespace lpv::cli {
 
@@ -43,7 +43,7 @@ namespace {
 // own data (never from the editable document).
 EvidenceSystem RebuildSystem(const EvidencePackage& package, const std::string& dir) {
   EvidenceSystem system;
-  if (package.subject == "lesson") {
+  if (const RegisteredPlant* plant = FindPlant(package.subject)) {
     const GainTable table = GainTable::FromJson(package.File("table.json"), dir + "/table.json");
     const std::string path = dir + "/evidence.json";
     const nlohmann::json& data =
@@ -59,8 +59,8 @@ EvidenceSystem RebuildSystem(const EvidencePackage& package, const std::string& 
     if (table.grid().dims() != 1 || table.grid().axis(0).points != nodes) {
       ThrowInputError(dir, "table.json", "the table's nodes differ from the recorded nodes");
     }
-    system.A = lesson::LessonClosedLoop(table);
-    system.parameters = lesson::LessonParameters(rate, nodes);
+    system.A = PlantClosedLoop(*plant, table);
+    system.parameters = plant->parameters(rate, nodes);
     return system;
   }
   if (package.subject == "file" || package.subject == "file+table") {
@@ -90,7 +90,7 @@ EvidenceSystem RebuildSystem(const EvidencePackage& package, const std::string& 
     system.A = MakeFunction(model.a(), model.parameters().size());
     return system;
   }
-  ThrowInputError(dir, "subject", "expected \"file\", \"file+table\" or \"lesson\"", package.subject);
+  ThrowInputError(dir, "subject", "expected \"file\", \"file+table\" or a registered plant (" + PlantNameList() + ")", package.subject);
 }
 
 }  // namespace

@@ -47,9 +47,8 @@ struct ConstraintGenerationOptions {
   int threshold = 64;
   /// Sampled LMIs in the first active set (evenly spaced) and at most added
   /// per round (the most violated, see max_cosine); at least twice the size
-  /// of the largest LMI is used (measured at n = 12, N = 100: batches of 16
-  /// took 3 rounds; the active set ends near 3n-4n LMIs). Must be > 0
-  /// (InputError).
+  /// of the largest LMI is used (docs/ipopt_backend.md, "Constraint
+  /// generation"). Must be > 0 (InputError).
   int batch = 16;
   /// A round adds the violated LMIs in order of violation but skips each
   /// whose cut (the linearisation of its least eigenvalue at the round's

@@ -27,8 +27,7 @@ constexpr double kCenteringTolerance = 1e-6;
 /// the decrement, unlike Ipopt's gradient test, is affine invariant: it does
 /// not stall at the gradient's roundoff floor when cond(G) is large.
 /// 0.5, not 0.25: fewer Newton steps per stage with the same final gap
-/// (measured on nine benchmark cases, n = 2..12: 362 -> 323 Ipopt
-/// iterations; docs/ipopt_backend.md).
+/// (docs/ipopt_backend.md, the centring stop).
 constexpr double kDecrementStop = 0.5;
 
 /// A barrier stage ended well: Ipopt converged, or the centring stop hit.

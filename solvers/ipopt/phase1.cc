@@ -134,8 +134,8 @@ bool Phases::SplitPhase1(const std::vector<int>& vars, const std::vector<int>& b
     if (p1->status != SolverStatus::kSolved || p1->phase1_infeasible || !(*t1 > 0.0)) return true;
   }
   // The dropped blocks inside by the kept blocks' margin (t1, at least
-  // stop_t): measured against stop_t, 10 and 100 stop_t (capped at t1) on
-  // nine benchmark cases, this took the fewest Ipopt iterations on seven.
+  // stop_t): the fewest Ipopt iterations of the choices compared in
+  // docs/ipopt_backend.md (phase 1's shift).
   const double tau = std::max(stop_t, *t1);
   const double shift = EpigraphShift(rp, split, p1->z, tau);
   // The fall-backs run Phase1 on every block from the kept blocks' point.

@@ -1,12 +1,14 @@
-// `lpv certify lesson [--nodes 0,0.5,1] [--rate 0.9] [--lyapunov C]
-//  [--no-search] [certify options] [--json]`: the product's main job on the
-// lesson's example (§4.1, §5.1, §6): the 3-node pole-placement table, the
-// true interpolated closed loop A(rho) - Bu(rho) K(rho) (K interpolated as
-// the runtime does, cross terms included), certified over rho in [0, 1] at
-// the schedule filter's rate bound |rho'| <= 0.9, for each Lyapunov class
-// (constant, affine, poly:2 unless --lyapunov names one), with the largest
-// certified rate of each class (lpv::Search, unless --no-search), the
-// frozen modes at the nodes and the loop-at-input margins.
+// `lpv certify PLANT [--nodes LIST | --table T.json] [--rate NU]
+//  [--lyapunov C] [--no-search] [certify options] [--json]` for a registered
+// plant (lpv/plant/registered_plant.h; `lesson`: the lesson's example, §4.1,
+// §5.1, §6): the plant's design table at the nodes (or the user's table over
+// the same plant), the true interpolated closed loop A(rho) - Bu(rho) K(rho)
+// (K interpolated as the runtime does, cross terms included), certified over
+// the envelope at |rho'| <= rate (default the plant's rate bound), for each
+// Lyapunov class (constant, affine, poly:2 unless --lyapunov names one),
+// with the largest certified rate of each class (lpv::Search, unless
+// --no-search), the frozen modes at the nodes and the loop-at-input margins
+// (lpv::CertifyPlantTable).
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -27,9 +29,7 @@
 #include "lpv/analysis/table_loop_certification.h"
 #include "lpv/cli/certify_support.h"
 #include "lpv/cli/number_parsing.h"
-#include "examples/lesson/lesson_axis.h"
-#include "examples/lesson/lesson_design.h"
-#include "examples/lesson/lesson_lpv.h"
+#include "lpv/plant/plant_workflows.h"
 
 namespace lpv::cli {
 
@@ -39,17 +39,14 @@ using Json = nlohmann::ordered_json;
 
 }  // namespace
 
-int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
-  std::vector<double> nodes = lesson::DefaultLessonNodes();
-  if (auto text = parsed.Text("--nodes")) {
-    nodes = ParseNumberList("certify lesson", "--nodes", *text);
-    lesson::ValidateLessonNodes(nodes, "certify lesson: --nodes '" + *text + "'");
-  }
-  const double rate = parsed.Number("--rate").value_or(lesson::kScheduleRateLimit);
+int RunCertifyPlant(const ParsedOptions& parsed, const Args& args, const RegisteredPlant& plant) {
+  const std::string source = "certify " + plant.name;
+  std::vector<double> nodes = ParsePlantNodes(parsed, plant, source);
+  const double rate = parsed.Number("--rate").value_or(plant.default_rate);
   const CertifySetup setup = ParseCertifySetup(parsed);
   if (setup.options.box_conditions == CertifyOptions::BoxConditions::kPolya) {
-    throw UsageError{"--whole-set polya needs a polynomial A; the lesson's loop (rational in rho, with an "
-                     "interpolated gain table) is certified by the cell refinement"};
+    throw UsageError{"--whole-set polya needs a polynomial A; the loop of " + plant.description +
+                     " (with an interpolated gain table) is certified by the cell refinement"};
   }
   std::vector<LyapunovClass> classes;
   if (parsed.Has("--lyapunov")) {
@@ -59,27 +56,22 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
   }
   const bool search = !parsed.Flag("--no-search");
 
-  // The lesson's pole-placement table at the nodes, or a table of the
-  // user's over the same plant (as `lpv simulate lesson --table`).
+  // The plant's design table at the nodes, or a table of the user's over
+  // the same plant (as `lpv simulate PLANT --table`).
   std::optional<GainTable> given;
   if (auto path = parsed.Text("--table")) {
     if (parsed.Has("--nodes")) throw UsageError{"--nodes and --table exclude each other (the table has its nodes)"};
     given = GainTable::Load(*path);
-    if (given->grid().dims() != 1 || given->nodes().front().K.rows() != 1 || given->nodes().front().K.cols() != 2) {
-      ThrowInputError(*path, "grid", "the lesson's plant needs a table over one parameter (rho) with a 1 x 2 K");
-    }
-    nodes = given->grid().axis(0).points;
-    lesson::ValidateLessonNodes(nodes, *path);
+    nodes = PlantTableNodes(plant, *given, *path);
   }
-  const GainTable table = given ? *given : lesson::MakeLessonGainTable(nodes);
-  const ParameterSet parameters = lesson::LessonParameters(rate, nodes);
+  const GainTable table = given ? *given : plant.design_table(nodes);
+  const ParameterSet parameters = plant.parameters(rate, nodes);
   std::unique_ptr<LmiSolver> solver = MakeNamedSolver(setup.solver);
   TableLoopCertificationOptions loop_options;
   loop_options.certify = setup.options;
   loop_options.classes = classes;
   loop_options.search_rates = search;
-  const TableLoopCertificationReport loop = CertifyTableLoop(lesson::LessonStateMatrix(), lesson::LessonInputMatrix(),
-                                                             table, parameters, *solver, loop_options);
+  const TableLoopCertificationReport loop = CertifyPlantTable(plant, table, rate, *solver, loop_options);
   const std::vector<TableLoopClassResult>& results = loop.classes;
   const TableMarginReport& margins = loop.margins;
   const CertifyReport& first = results.front().report;
@@ -87,7 +79,7 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
     // The package records the first class's certificate at the rate bound.
     EvidenceRequest request;
     request.command = CommandLine("certify", args);
-    request.subject = "lesson";
+    request.subject = plant.name;
     request.files.push_back({"table.json", table.ToJson()});
     request.settings = {{"solver", first.solver}};
     request.subject_data = {{"nodes", nodes}, {"rate", rate}};
@@ -98,7 +90,7 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
 
   if (parsed.Flag("--json")) {
     Json j;
-    j["problem"] = "lesson";
+    j["problem"] = plant.name;
     j["nodes"] = nodes;
     j["rate"] = rate;
     j["verdict"] = VerdictName(first.verdict);
@@ -145,9 +137,10 @@ int RunCertifyLesson(const ParsedOptions& parsed, const Args& args) {
     return 0;
   }
 
-  std::cout << "certify lesson: nodes";
+  std::cout << source << ": nodes";
   for (double n : nodes) std::cout << " " << n;
-  std::cout << ", |rho'| <= " << rate << " 1/s, rho in [0, 1]\n"
+  std::cout << ", |" << parameters[0].name() << "'| <= " << rate << " 1/s, " << parameters[0].name() << " in ["
+            << parameters[0].min() << ", " << parameters[0].max() << "]\n"
             << "  closed loop A(rho) - Bu(rho) K(rho), K interpolated over the nodes as the runtime does\n";
   std::ostringstream at;
   at << "at |rho'| <= " << rate;
