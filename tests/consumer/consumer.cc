@@ -1,6 +1,7 @@
 // Downstream use of an installed lpv: builds a two-node gain table and
 // evaluates the scheduled law halfway between the nodes. Exits 0 only when the
-// interpolated control equals the hand-computed value.
+// interpolated control equals the hand-computed value, and the installed
+// lesson runs alike directly and through the registered-plant interface.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -9,7 +10,9 @@
 #include "lpv/schedule/gain_table.h"
 #include "lpv/schedule/scheduled_controller.h"
 #include "lpv/sim/rk4_integrator.h"
+#include "lpv/plant/registered_plant.h"
 #include "examples/lesson/lesson_reference.h"
+#include "examples/lesson/lesson_registration.h"
 #include "examples/lesson/lesson_scenario.h"
 
 int main() {
@@ -44,5 +47,17 @@ int main() {
       lpv::lesson::RunLessonReference(options.nodes, options.dt, options.duration);
   std::cout << "lesson 5 s: rms " << run.metrics.rms_error << " (reference " << reference.rms_error
             << ")\n";
-  return std::abs(run.metrics.rms_error - reference.rms_error) < 1e-9 ? 0 : 1;
+  if (std::abs(run.metrics.rms_error - reference.rms_error) >= 1e-9) return 1;
+
+  // The same run through the registered-plant interface (the plant a
+  // downstream program registers and looks up by name).
+  lpv::lesson::RegisterLesson();
+  const lpv::RegisteredPlant* plant = lpv::FindPlant("lesson");
+  if (plant == nullptr) return 1;
+  lpv::PlantSimulationRequest request;
+  request.duration = 5.0;
+  lpv::Rk4Integrator rk4_again;
+  const lpv::PlantSimulation through = plant->simulate(request, rk4_again);
+  std::cout << "lesson 5 s through the plant interface: rms " << through.result.metrics.rms_error << "\n";
+  return through.result.metrics.rms_error == run.metrics.rms_error ? 0 : 1;
 }
