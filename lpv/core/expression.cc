@@ -1,5 +1,6 @@
 #include "lpv/core/expression.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <stdexcept>
@@ -8,7 +9,7 @@
 
 namespace lpv {
 
-enum class Op { kNumber, kVariable, kAdd, kSub, kMul, kDiv, kNeg, kIntPow, kSqrt, kExp, kLog, kSin, kCos };
+enum class Op { kNumber, kVariable, kAdd, kSub, kMul, kDiv, kNeg, kIntPow, kSqrt, kExp, kLog, kSin, kCos, kTable };
 
 struct Expression::Node {
   Op op = Op::kNumber;
@@ -16,6 +17,10 @@ struct Expression::Node {
   std::size_t index = 0;  // kVariable
   int power = 0;          // kIntPow
   std::shared_ptr<const Node> a, b;
+  // kTable: the table, one argument per axis, the partial's orders per axis.
+  LookupTablePtr table;
+  std::vector<std::shared_ptr<const Node>> args;
+  std::vector<int> orders;
 };
 
 namespace {
@@ -95,15 +100,30 @@ NodePtr IntPow(NodePtr a, int n) {
 
 NodePtr Unary(Op op, NodePtr a) { return Make(op, std::move(a)); }
 
+NodePtr TableCall(LookupTablePtr table, std::vector<NodePtr> args, std::vector<int> orders) {
+  auto n = std::make_shared<Expression::Node>();
+  n->op = Op::kTable;
+  n->table = std::move(table);
+  n->args = std::move(args);
+  n->orders = std::move(orders);
+  return n;
+}
+
 bool Depends(const NodePtr& n, std::size_t j) {
   if (!n) return false;
   if (n->op == Op::kVariable) return n->index == j;
+  for (const NodePtr& arg : n->args) {
+    if (Depends(arg, j)) return true;
+  }
   return Depends(n->a, j) || Depends(n->b, j);
 }
 
 bool HasVariable(const NodePtr& n) {
   if (!n) return false;
   if (n->op == Op::kVariable) return true;
+  for (const NodePtr& arg : n->args) {
+    if (HasVariable(arg)) return true;
+  }
   return HasVariable(n->a) || HasVariable(n->b);
 }
 
@@ -139,8 +159,30 @@ NodePtr Differentiate(const NodePtr& n, std::size_t j) {
       return Mul(Unary(Op::kCos, a), Differentiate(a, j));
     case Op::kCos:
       return Neg(Mul(Unary(Op::kSin, a), Differentiate(a, j)));
+    case Op::kTable: {
+      // Chain rule over the arguments; a second derivative along one axis
+      // of a multilinear interpolant is 0 inside its cells.
+      NodePtr sum = Number(0.0);
+      for (std::size_t k = 0; k < n->args.size(); ++k) {
+        if (n->orders[k] >= 1 || !Depends(n->args[k], j)) continue;
+        std::vector<int> orders = n->orders;
+        ++orders[k];
+        sum = Add(sum, Mul(TableCall(n->table, n->args, std::move(orders)), Differentiate(n->args[k], j)));
+      }
+      return sum;
+    }
   }
   return Number(0.0);
+}
+
+NodePtr Replace(const NodePtr& n, std::size_t j, const NodePtr& value) {
+  if (!n || !Depends(n, j)) return n;
+  if (n->op == Op::kVariable) return value;
+  auto copy = std::make_shared<Expression::Node>(*n);
+  copy->a = Replace(n->a, j, value);
+  copy->b = Replace(n->b, j, value);
+  for (NodePtr& arg : copy->args) arg = Replace(arg, j, value);
+  return copy;
 }
 
 double Eval(const NodePtr& n, const double* x) {
@@ -171,6 +213,11 @@ double Eval(const NodePtr& n, const double* x) {
       return std::sin(Eval(n->a, x));
     case Op::kCos:
       return std::cos(Eval(n->a, x));
+    case Op::kTable: {
+      double at[LookupTable::kMaxDims];
+      for (std::size_t k = 0; k < n->args.size(); ++k) at[k] = Eval(n->args[k], x);
+      return n->table->Partial(at, n->orders.data());
+    }
   }
   return 0.0;
 }
@@ -204,6 +251,11 @@ Interval Encl(const NodePtr& n, const std::vector<Interval>& box) {
       return Sin(Encl(n->a, box));
     case Op::kCos:
       return Cos(Encl(n->a, box));
+    case Op::kTable: {
+      Interval at[LookupTable::kMaxDims];
+      for (std::size_t k = 0; k < n->args.size(); ++k) at[k] = Encl(n->args[k], box);
+      return n->table->Enclose(at, n->orders.data());
+    }
   }
   return Interval::Undefined();
 }
@@ -211,7 +263,9 @@ Interval Encl(const NodePtr& n, const std::vector<Interval>& box) {
 std::size_t MaxIndex(const NodePtr& n) {
   if (!n) return 0;
   if (n->op == Op::kVariable) return n->index + 1;
-  return std::max(MaxIndex(n->a), MaxIndex(n->b));
+  std::size_t m = std::max(MaxIndex(n->a), MaxIndex(n->b));
+  for (const NodePtr& arg : n->args) m = std::max(m, MaxIndex(arg));
+  return m;
 }
 
 std::string Render(const NodePtr& n, const std::vector<std::string>& v) {
@@ -248,6 +302,16 @@ std::string Render(const NodePtr& n, const std::vector<std::string>& v) {
       return "(" + Render(n->a, v) + " / " + Render(n->b, v) + ")";
     case Op::kIntPow:
       return "(" + Render(n->a, v) + "^" + (n->power < 0 ? "(" + std::to_string(n->power) + ")" : std::to_string(n->power)) + ")";
+    case Op::kTable: {
+      std::string out = n->table->name();
+      if (std::any_of(n->orders.begin(), n->orders.end(), [](int o) { return o != 0; })) {
+        out += "_d";
+        for (int o : n->orders) out += std::to_string(o);
+      }
+      out += "(";
+      for (std::size_t k = 0; k < n->args.size(); ++k) out += (k == 0 ? "" : ", ") + Render(n->args[k], v);
+      return out + ")";
+    }
     default:
       return std::string(name(n->op)) + "(" + Render(n->a, v) + ")";
   }
@@ -256,9 +320,9 @@ std::string Render(const NodePtr& n, const std::vector<std::string>& v) {
 // Recursive-descent parser over the grammar in expression.h.
 class Parser {
  public:
-  Parser(const std::string& text, const std::vector<std::string>& variables, const std::string& source,
-         const std::string& field)
-      : text_(text), variables_(variables), source_(source), field_(field) {}
+  Parser(const std::string& text, const std::vector<std::string>& variables,
+         const std::vector<LookupTablePtr>& tables, const std::string& source, const std::string& field)
+      : text_(text), variables_(variables), tables_(tables), source_(source), field_(field) {}
 
   NodePtr Run() {
     if (text_.find_first_not_of(" \t") == std::string::npos) Fail("empty expression");
@@ -368,8 +432,13 @@ class Parser {
             return Unary(op, arg);
           }
         }
+        for (const LookupTablePtr& table : tables_) {
+          if (table->name() == name) return ParseTableCall(table, start);
+        }
         pos_ = start;
-        Fail("unknown function '" + name + "' (known: sqrt, exp, log, sin, cos)");
+        std::string known = "sqrt, exp, log, sin, cos";
+        for (const LookupTablePtr& table : tables_) known += ", " + table->name();
+        Fail("unknown function '" + name + "' (known: " + known + ")");
       }
       for (std::size_t j = 0; j < variables_.size(); ++j) {
         if (variables_[j] == name) return Variable(j);
@@ -378,9 +447,23 @@ class Parser {
       pos_ = start;
       std::string known;
       for (const std::string& v : variables_) known += (known.empty() ? "" : ", ") + v;
-      Fail("unknown name '" + name + "' (the parameters are: " + (known.empty() ? "none" : known) + ")");
+      Fail("unknown name '" + name + "' (known names: " + (known.empty() ? "none" : known) + ")");
     }
     Fail("unexpected '" + std::string(1, c) + "'");
+  }
+
+  NodePtr ParseTableCall(const LookupTablePtr& table, std::size_t start) {
+    Accept('(');
+    std::vector<NodePtr> args;
+    args.push_back(ParseExpr());
+    while (Accept(',')) args.push_back(ParseExpr());
+    if (!Accept(')')) Fail("expected ')' or ',' in the arguments of table " + table->name());
+    if (args.size() != table->dims()) {
+      pos_ = start;
+      Fail("table " + table->name() + " takes " + std::to_string(table->dims()) + " argument" +
+           (table->dims() == 1 ? "" : "s") + ", not " + std::to_string(args.size()));
+    }
+    return TableCall(table, std::move(args), std::vector<int>(table->dims(), 0));
   }
 
   NodePtr ParseNumber() {
@@ -395,6 +478,7 @@ class Parser {
 
   const std::string& text_;
   const std::vector<std::string>& variables_;
+  const std::vector<LookupTablePtr>& tables_;
   const std::string& source_;
   const std::string& field_;
   std::size_t pos_ = 0;
@@ -407,7 +491,13 @@ Expression::Expression() : root_(Number(0.0)) {}
 
 Expression Expression::Parse(const std::string& text, const std::vector<std::string>& variables,
                              const std::string& source, const std::string& field) {
-  return Expression(Parser(text, variables, source, field).Run());
+  return Parse(text, variables, {}, source, field);
+}
+
+Expression Expression::Parse(const std::string& text, const std::vector<std::string>& variables,
+                             const std::vector<LookupTablePtr>& tables, const std::string& source,
+                             const std::string& field) {
+  return Expression(Parser(text, variables, tables, source, field).Run());
 }
 
 Expression Expression::Constant(double value) { return Expression(Number(value)); }
@@ -418,6 +508,10 @@ double Expression::Evaluate(const double* x, std::size_t size) const {
 }
 
 Expression Expression::Derivative(std::size_t j) const { return Expression(Differentiate(root_, j)); }
+
+Expression Expression::Substitute(std::size_t j, const Expression& value) const {
+  return Expression(Replace(root_, j, value.root_));
+}
 
 Interval Expression::Enclose(const std::vector<Interval>& box) const {
   if (MaxIndex(root_) > box.size()) throw std::invalid_argument("expression: too few variable intervals");

@@ -8,9 +8,12 @@
 //   term    := unary (('*' | '/') unary)*
 //   unary   := ('+' | '-') unary | power
 //   power   := primary ('^' unary)?
-//   primary := number | name | name '(' expr ')' | '(' expr ')'
+//   primary := number | name | name '(' expr (',' expr)* ')' | '(' expr ')'
 // Names are the variables given to Parse and the constant `pi`; functions
-// are sqrt, exp, log (natural), sin, cos. A power with a constant integer
+// are sqrt, exp, log (natural), sin, cos, and the lookup tables given to
+// Parse (lpv/core/lookup_table.h), called with one argument per table axis:
+// CX(alpha, el). A table's partial derivatives are exact inside its cells
+// (at a breakpoint the cell above's, see lookup_table.h). A power with a constant integer
 // exponent (|n| <= 64) is kept exact; any other power a^b is exp(b log a),
 // defined only for a > 0.
 //
@@ -20,7 +23,10 @@
 // contains f(x) for every x in the box, or is undefined when f may be
 // undefined somewhere in it (a division by an interval containing 0, log or
 // sqrt of a non-positive interval). Expressions are immutable values, cheap
-// to copy (shared trees), and safe to use from several threads.
+// to copy (shared trees), and safe to use from several threads. ToString
+// renders a partial derivative of a table, which has no syntax of its own,
+// as NAME_d<orders>(...), e.g. CX_d10(alpha, el) for dCX/dalpha; such a
+// rendering does not parse back.
 #ifndef LPV_CORE_EXPRESSION_H_
 #define LPV_CORE_EXPRESSION_H_
 
@@ -30,6 +36,7 @@
 #include <vector>
 
 #include "lpv/core/interval.h"
+#include "lpv/core/lookup_table.h"
 
 namespace lpv {
 
@@ -45,6 +52,12 @@ class Expression {
   /// its position), an unknown name or function, or a non-finite number.
   static Expression Parse(const std::string& text, const std::vector<std::string>& variables,
                           const std::string& source, const std::string& field);
+  /// The same with lookup tables callable by name (names distinct from the
+  /// variables and the built-in functions: the caller checks). Also throws
+  /// InputError for a call with the wrong number of arguments.
+  static Expression Parse(const std::string& text, const std::vector<std::string>& variables,
+                          const std::vector<LookupTablePtr>& tables, const std::string& source,
+                          const std::string& field);
   static Expression Constant(double value);
 
   /// f(x); x has at least as many entries as the highest variable index used
@@ -53,6 +66,10 @@ class Expression {
   double Evaluate(const std::vector<double>& x) const { return Evaluate(x.data(), x.size()); }
   /// df/dx_j, simplified (constant folding of 0 and 1).
   Expression Derivative(std::size_t j) const;
+  /// f with variable j replaced by `value` (an expression over the same
+  /// variables; its own occurrences of j are kept), e.g. a named
+  /// intermediate quantity inlined into the expressions that use it.
+  Expression Substitute(std::size_t j, const Expression& value) const;
   /// An interval containing f over the box (one interval per variable; the
   /// same size rule as Evaluate); undefined when f may be undefined there.
   Interval Enclose(const std::vector<Interval>& box) const;

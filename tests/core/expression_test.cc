@@ -109,7 +109,7 @@ TEST(ExpressionTest, RejectsBadTextWithTheReason) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message("alpha + 1").find("unknown name 'alpha' (the parameters are: rho, v)"), std::string::npos);
+  EXPECT_NE(message("alpha + 1").find("unknown name 'alpha' (known names: rho, v)"), std::string::npos);
   EXPECT_NE(message("tan(rho)").find("unknown function 'tan'"), std::string::npos);
   EXPECT_NE(message("rho)").find("unexpected ')' at position 4"), std::string::npos);
   EXPECT_NE(message("(rho").find("expected ')'"), std::string::npos);
