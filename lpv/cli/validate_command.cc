@@ -17,6 +17,11 @@
 // states, parameters, f and the linearisation at the nominal point (--json:
 // "valid", "format", "name", "parameters", "states", "f",
 // "linearisation_at_nominal").
+// An lpv-plant/1 file (lpv/model/plant_file.h) prints its signals with
+// units and limits, tables and f (--json: "valid", "format", "name",
+// "parameters", "states", "inputs", "outputs" [{"name", "unit", "min",
+// "max"}], "constants", "tables" [{"name", "axes", "points",
+// "extrapolation"}], "f").
 // An lpv-gain-table/1 file prints its grid, signal counts and nodes (--json:
 // "valid", "format", "name", "version", "grid": [{"name", "unit",
 // "points"}], "states", "inputs", "references", "nodes"); an lpv-campaign/1
@@ -25,6 +30,7 @@
 // and table loaded and matched as `lpv campaign` does.
 // Any other lpv format (results, evidence) is named as such and refused.
 // A malformed file throws lpv::InputError (exit status 2, message on stderr).
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -39,6 +45,7 @@
 #include "lpv/core/input_file.h"
 #include "lpv/core/internal/json_text.h"
 #include "lpv/falsify/nonlinear_problem_file.h"
+#include "lpv/model/plant_file.h"
 #include "lpv/model/problem_file.h"
 #include "lpv/schedule/gain_table.h"
 
@@ -270,6 +277,67 @@ int ValidateNonlinear(const NonlinearProblem& p, bool json) {
   return 0;
 }
 
+// An lpv-plant/1 file: its signals, tables and f (every check of
+// ParsePlantFile).
+int ValidatePlant(const NonlinearPlant& p, bool json) {
+  const std::vector<std::string> variables = p.Variables();
+  const auto bound = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
+  const auto signals = [&](const std::vector<PlantVariable>& list) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    for (const PlantVariable& v : list) {
+      out.push_back({{"name", v.name}, {"unit", v.unit}, {"min", bound(v.min)}, {"max", bound(v.max)}});
+    }
+    return out;
+  };
+  if (json) {
+    nlohmann::ordered_json j;
+    j["valid"] = true;
+    j["format"] = "lpv-plant/1";
+    j["name"] = p.name;
+    j["parameters"] = p.parameters.Names();
+    j["states"] = signals(p.states);
+    j["inputs"] = signals(p.inputs);
+    nlohmann::ordered_json outputs = nlohmann::ordered_json::array();
+    for (const PlantOutput& o : p.outputs) outputs.push_back({{"name", o.name}, {"unit", o.unit}});
+    j["outputs"] = outputs;
+    j["constants"] = p.constant_names;
+    nlohmann::ordered_json tables = nlohmann::ordered_json::array();
+    for (const LookupTablePtr& t : p.tables) {
+      std::vector<std::size_t> points;
+      for (std::size_t k = 0; k < t->dims(); ++k) points.push_back(t->breakpoints(k).size());
+      tables.push_back({{"name", t->name()}, {"axes", t->dims()}, {"points", points},
+                        {"extrapolation", t->extrapolation() == LookupTable::Extrapolation::kLinear ? "linear" : "clamp"}});
+    }
+    j["tables"] = tables;
+    std::vector<std::string> f;
+    for (const Expression& e : p.f) f.push_back(e.ToString(variables));
+    j["f"] = f;
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::cout << "valid lpv-plant/1 '" << p.name << "': " << p.n_states() << " states, " << p.n_inputs() << " inputs, "
+            << p.n_outputs() << " outputs, " << p.parameters.size() << " parameters, " << p.constant_names.size()
+            << " constants, " << p.tables.size() << " tables\n";
+  const auto print = [](const char* what, const std::vector<PlantVariable>& list) {
+    for (const PlantVariable& v : list) {
+      std::cout << "  " << what << " " << v.name << (v.unit.empty() ? "" : " [" + v.unit + "]");
+      if (std::isfinite(v.min) || std::isfinite(v.max)) std::cout << " in [" << v.min << ", " << v.max << "]";
+      std::cout << "\n";
+    }
+  };
+  print("state", p.states);
+  print("input", p.inputs);
+  for (const PlantOutput& o : p.outputs) std::cout << "  output " << o.name << (o.unit.empty() ? "" : " [" + o.unit + "]") << "\n";
+  for (const LookupTablePtr& t : p.tables) {
+    std::cout << "  table " << t->name() << ":";
+    for (std::size_t k = 0; k < t->dims(); ++k) std::cout << (k == 0 ? " " : " x ") << t->breakpoints(k).size();
+    std::cout << " breakpoints, "
+              << (t->extrapolation() == LookupTable::Extrapolation::kLinear ? "linear" : "clamped")
+              << " extrapolation\n";
+  }
+  return 0;
+}
+
 // An lpv-gain-table/1 file: its grid, signals and nodes (every check of
 // GainTable::FromJson).
 int ValidateGainTable(const GainTable& t, bool json) {
@@ -342,6 +410,7 @@ int RunValidate(const Args& args) {
   const std::string text = ReadInputFile(parsed.path, "problem file");
   const std::string format = FormatTag(text, parsed.path);
   if (format == "lpv-nonlinear/1") return ValidateNonlinear(ParseNonlinearProblem(text, parsed.path), parsed.json);
+  if (format == "lpv-plant/1") return ValidatePlant(ParsePlantFile(text, parsed.path), parsed.json);
   if (format == "lpv-gain-table/1") return ValidateGainTable(GainTable::FromJson(text, parsed.path), parsed.json);
   if (format == "lpv-campaign/1") {
     const std::string base = std::filesystem::path(parsed.path).parent_path().string();

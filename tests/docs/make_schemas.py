@@ -407,12 +407,18 @@ EXPR = "^[ \\t\\n\\r\\f\\v]*[A-Za-z0-9_.+*/^()-][A-Za-z0-9_.+*/^() \\t\\n\\r\\f\
 
 N_STATES = 255
 
-def nonlinear_schema():
-    names = {"type": "array", "uniqueItems": True, "items": {"type": "string", "minLength": 1}}
+def same_length_as_states():
+    """anyOf branches: f as long as states (enumerated up to N_STATES_ENUMERATED)."""
     same_len = [{"properties": {"states": {"minItems": k, "maxItems": k}, "f": {"minItems": k, "maxItems": k}}}
                 for k in range(1, N_STATES_ENUMERATED + 1)]
     same_len.append({"properties": {"states": {"minItems": N_STATES_ENUMERATED + 1},
                                     "f": {"minItems": N_STATES_ENUMERATED + 1}}})
+    return same_len
+
+
+def nonlinear_schema():
+    names = {"type": "array", "uniqueItems": True, "items": {"type": "string", "minLength": 1}}
+    same_len = same_length_as_states()
     return {
         "$schema": D2020,
         "title": "lpv-nonlinear/1: x' = f(x, rho[, u]) in deviation coordinates",
@@ -443,6 +449,68 @@ def nonlinear_schema():
                            "$comment": "the grammar of lpv/core/expression.h: numbers, names, + - * / ^, "
                                        "parentheses, sqrt exp log sin cos, pi; only these characters and ASCII "
                                        "whitespace, at least one non-blank"},
+        },
+    }
+
+
+# ---------------------------------------------------------------- lpv-plant/1
+
+PLANT_EXPR = "^[ \\t\\n\\r\\f\\v]*[A-Za-z0-9_.+*/^(),-][A-Za-z0-9_.+*/^(), \\t\\n\\r\\f\\v-]*$"
+
+
+def plant_schema():
+    name = {"type": "string", "minLength": 1}
+    variable = {"type": "object", "additionalProperties": False, "required": ["name"],
+                "properties": {"name": name, "unit": {"type": "string"}, "min": {"$ref": "#/$defs/number"},
+                               "max": {"$ref": "#/$defs/number"}}}
+    nested = {"type": "array", "minItems": 2,
+              "items": {"anyOf": [{"$ref": "#/$defs/number"}, {"$ref": "#/$defs/values"}]}}
+    table = {"type": "object", "additionalProperties": False, "required": ["breakpoints", "values"],
+             "properties": {
+                 "breakpoints": {"type": "array", "minItems": 1, "maxItems": 3,
+                                 "items": {"type": "array", "minItems": 2, "items": {"$ref": "#/$defs/number"}}},
+                 "values": {"$ref": "#/$defs/values"},
+                 "extrapolation": {"enum": ["linear", "clamp"]},
+                 "arguments": {"type": "array", "minItems": 1, "maxItems": 3, "items": {"type": "string"}},
+                 "source": {"type": "string"}}}
+    same_len = same_length_as_states()
+    return {
+        "$schema": D2020,
+        "title": "lpv-plant/1: x' = f(x, u, rho), y = h(x, u, rho) with units, limits and lookup tables",
+        "$comment": "docs/formats.md is the contract; the loader (lpv/model/plant_file.cc) is the truth. Not "
+                    "expressible here: one namespace for all names; min <= max; increasing breakpoints and "
+                    "values shaped like them; expressions that parse, use known names and call tables with "
+                    "their number of arguments; definitions using only earlier ones.",
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["format", "states", "f"],
+        "properties": {
+            "format": {"const": "lpv-plant/1"},
+            "name": {"type": "string"},
+            "parameters": {"type": "array", "items": {"$ref": "#/$defs/parameter"}},
+            "states": {"type": "array", "minItems": 1, "items": variable},
+            "inputs": {"type": "array", "items": variable},
+            "constants": {"type": "object", "propertyNames": {"minLength": 1},
+                          "additionalProperties": {"$ref": "#/$defs/number"}},
+            "tables": {"type": "object", "propertyNames": {"minLength": 1}, "additionalProperties": table},
+            "definitions": {"type": "array", "items": {
+                "type": "object", "additionalProperties": False, "required": ["name", "value"],
+                "properties": {"name": name, "unit": {"type": "string"}, "value": {"$ref": "#/$defs/expression"}}}},
+            "f": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/expression"}},
+            "outputs": {"type": "array", "items": {
+                "type": "object", "additionalProperties": False, "required": ["name", "value"],
+                "properties": {"name": name, "unit": {"type": "string"}, "value": {"$ref": "#/$defs/expression"}}}},
+        },
+        "allOf": [{"$comment": f"one expression per state (lengths enumerated up to {N_STATES_ENUMERATED} states)",
+                   "anyOf": same_len}],
+        "$defs": {
+            "number": num(),
+            "parameter": parameter_def(),
+            "rate": rate_def(),
+            "values": nested,
+            "expression": {"type": "string", "pattern": PLANT_EXPR,
+                           "$comment": "the grammar of lpv/core/expression.h with table calls: numbers, names, "
+                                       "+ - * / ^, parentheses, commas between a table's arguments"},
         },
     }
 
@@ -587,7 +655,8 @@ def schemas():
     out = {}
     for name, schema in [("lpv-problem-1", problem_schema()), ("lpv-gain-table-1", gain_table_schema()),
                          ("lpv-campaign-1", campaign_schema()), ("lpv-campaign-results-1", results_schema()),
-                         ("lpv-nonlinear-1", nonlinear_schema()), ("lpv-evidence-1", evidence_schema())]:
+                         ("lpv-nonlinear-1", nonlinear_schema()), ("lpv-plant-1", plant_schema()),
+                         ("lpv-evidence-1", evidence_schema())]:
         text = dump(schema) + "\n"
         assert json.loads(text) == schema
         out[name + ".schema.json"] = text

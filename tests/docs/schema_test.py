@@ -61,6 +61,7 @@ EXPECTED_SCHEMAS = {
     "lpv-campaign/1": "lpv-campaign-1.schema.json",
     "lpv-campaign-results/1": "lpv-campaign-results-1.schema.json",
     "lpv-nonlinear/1": "lpv-nonlinear-1.schema.json",
+    "lpv-plant/1": "lpv-plant-1.schema.json",
     "lpv-evidence/1": "lpv-evidence-1.schema.json",
 }
 
@@ -252,10 +253,22 @@ NONLINEAR = {
     "f": ["v", "-k * x - c * v - 0.05 * x^3"],
 }
 
+PLANT_FILE = {
+    "format": "lpv-plant/1",
+    "name": "pendulum with a scheduled length",
+    "parameters": [{"name": "L", "unit": "m", "min": 0.5, "max": 1.5, "rate": 0.1}],
+    "states": [{"name": "theta", "unit": "rad"}, {"name": "omega", "unit": "rad/s"}],
+    "inputs": [{"name": "torque", "unit": "N m", "min": -2, "max": 2}],
+    "constants": {"g": 9.81},
+    "tables": {"drag": {"breakpoints": [[-10, 0, 10]], "values": [5, 0, 5]}},
+    "definitions": [{"name": "J", "value": "L^2"}],
+    "f": ["omega", "(-g * L * sin(theta) - drag(omega) * omega + torque) / J"],
+    "outputs": [{"name": "height", "unit": "m", "value": "-L * cos(theta)"}],
+}
 
 # The format each sample's name starts with.
 SAMPLE_FORMATS = {"problem": "lpv-problem/1", "table": "lpv-gain-table/1", "campaign": "lpv-campaign/1",
-                  "nonlinear": "lpv-nonlinear/1", "evidence": "lpv-evidence/1", "results": "lpv-campaign-results/1"}
+                  "nonlinear": "lpv-nonlinear/1", "plant": "lpv-plant/1", "evidence": "lpv-evidence/1", "results": "lpv-campaign-results/1"}
 
 
 def nested(depth):
@@ -479,6 +492,33 @@ def file_samples():
     loader_only("nonlinear_f_not_0_at_origin", modified(N, setter("f", 1, "1 - k * x")))
     loader_only("nonlinear_state_named_like_parameter", modified(N, setter("states", ["x", "k"])))
     loader_only("nonlinear_constant_named_like_state", modified(N, setter("constants", "x", 1)))
+
+    # lpv-plant/1
+    L = PLANT_FILE
+    both("plant_unknown_key", modified(L, setter("trims", [])))
+    both("plant_without_f", modified(L, deleter("f")))
+    both("plant_no_state", modified(L, lambda d: d.update(states=[], f=[])))
+    both("plant_states_as_strings", modified(L, setter("states", ["theta", "omega"])))
+    both("plant_unknown_state_key", modified(L, setter("states", 0, "units", "rad")))
+    both("plant_input_limit_as_string", modified(L, setter("inputs", 0, "max", "2")))
+    both("plant_f_shorter_than_states", modified(L, lambda d: d["f"].pop()))
+    both("plant_expression_bad_character", modified(L, setter("f", 0, "omega # rate")))
+    both("plant_table_without_values", modified(L, deleter("tables", "drag", "values")))
+    both("plant_table_four_axes", modified(L, setter("tables", "drag", "breakpoints", [[0, 1]] * 4)))
+    both("plant_table_one_breakpoint", modified(L, setter("tables", "drag", "breakpoints", [[0]])))
+    both("plant_table_bad_extrapolation", modified(L, setter("tables", "drag", "extrapolation", "cubic")))
+    both("plant_table_value_as_string", modified(L, setter("tables", "drag", "values", 1, "0")))
+    both("plant_definition_without_value", modified(L, deleter("definitions", 0, "value")))
+    both("plant_output_unknown_key", modified(L, setter("outputs", 0, "expr", "theta")))
+    # Names across lists, breakpoint order, sizes, expressions against names.
+    loader_only("plant_constant_named_like_state", modified(L, setter("constants", "omega", 1)))
+    loader_only("plant_table_named_like_function", dump(L).replace('"drag"', '"sin"', 1))
+    loader_only("plant_breakpoints_not_increasing", modified(L, setter("tables", "drag", "breakpoints", [[-10, 10, 0]])))
+    loader_only("plant_table_values_wrong_size", modified(L, setter("tables", "drag", "values", [5, 0])))
+    loader_only("plant_table_call_wrong_arity", modified(L, setter("f", 1, "drag(omega, theta)")))
+    loader_only("plant_expression_unknown_name", modified(L, setter("f", 1, "-q * theta")))
+    loader_only("plant_definition_uses_later_name", modified(L, setter("definitions", 0, "value", "height")))
+    loader_only("plant_input_min_above_max", modified(L, setter("inputs", 0, "min", 3)))
     return s
 
 
