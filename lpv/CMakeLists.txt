@@ -49,6 +49,8 @@ lpv_layer(analysis  DIR lpv/analysis  USES lmi schedule)
 lpv_layer(falsify   DIR lpv/falsify   USES analysis sim)
 lpv_layer(campaign  DIR lpv/campaign  USES falsify)
 lpv_layer(synthesis DIR lpv/synthesis USES falsify)
+# Trim of nonlinear plant files (NLPs through lpv/core/nlp_solver.h).
+lpv_layer(trim      DIR lpv/trim      USES model)
 # Registered plants and the workflows over them.
 lpv_layer(plant     DIR lpv/plant     USES campaign synthesis)
 # Backends: they implement the factories lpv/lmi and lpv/sim declare.

@@ -17,6 +17,7 @@
 #include "lpv/sim/cvode_factory.h"
 #include "lpv/synthesis/gain_interpolation.h"
 #include "lpv/synthesis/synthesis.h"
+#include "lpv/trim/trim.h"
 #include "examples/lesson/lesson_axis.h"
 
 namespace lpv::cli {
@@ -94,6 +95,8 @@ const std::map<std::string, OptionSpec>& Catalogue() {
              "what to maximise: rate (every parameter's rate bound), rate:NAME, range:NAME (scaling of NAME's "
              "range about its nominal value) or decay"));
     add(Number("--tol", "T", "relative width of the final bracket", 0.0, 0.5, true));
+    add(Number("--trim-tol", "T", "largest residual |f| and condition violation of a trim, relative to max(1, |(x, u)|)",
+               0.0, 1e-2, true));
     add(Integer("--max-evaluations", "N", "certifications the bisection may run", 1, 1000));
     add(Flag("--no-warm-start", "start every margin solve cold (to compare)"));
     add(Integer("--refinement-steps", "N", "bisection steps of the slack after a cell-refinement certificate", 0, 40));
@@ -153,6 +156,15 @@ std::vector<CommandSpec> MakeCommands() {
                   "Load an lpv-problem/1 file (or a gain table, campaign or nonlinear plant, recognised by its "
                   "\"format\" key) with every check of its format and print what it holds.",
                   {Opt("--json")}};
+    commands.push_back(c);
+  }
+  {
+    const TrimOptions t;
+    CommandSpec c{"trim", {"PLANT.json [--trim-tol T] [--json]"},
+                  "Trim an lpv-plant/1 file at every node of its parameters' grid: f(x, u, rho) = 0 with the file's "
+                  "trim conditions and bounds, solved by Ipopt with exact derivatives, continued across the grid "
+                  "from the node nearest the nominal point. A node that does not converge has no trim.",
+                  {Opt("--trim-tol", N(t.tolerance)), Opt("--json")}};
     commands.push_back(c);
   }
   {

@@ -28,6 +28,10 @@ int RunSimulate(const Args& args);
 /// `lpv validate FILE [--json]`: loads an lpv-problem/1 file with every check
 /// of docs/formats.md and prints a summary of what it holds.
 int RunValidate(const Args& args);
+/// `lpv trim PLANT.json [--json]`: trims an lpv-plant/1 file at every node
+/// of its parameters' grid (lpv::TrimPlant, Ipopt) and prints each node's
+/// trim, residual and status (trim_command.cc).
+int RunTrim(const Args& args);
 /// `lpv export-sdpa FILE OUT [--decay A] [--condition-bound K] [--json]`:
 /// writes the quadratic-stability LMI of the file's A (constant P at the
 /// points of lpv::ConstantLyapunovPoints; lpv::BuildQuadraticStabilityLmi

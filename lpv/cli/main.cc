@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
     }
     if (command == "simulate") return lpv::cli::RunSimulate(args);
     if (command == "validate") return lpv::cli::RunValidate(args);
+    if (command == "trim") return lpv::cli::RunTrim(args);
     if (command == "export-sdpa") return lpv::cli::RunExportSdpa(args);
     if (command == "certify") return lpv::cli::RunCertify(args);
     if (command == "search") return lpv::cli::RunSearch(args);

@@ -1,6 +1,7 @@
 #include "lpv/model/plant_file.h"
 
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
@@ -156,6 +157,90 @@ LookupTablePtr ReadTable(const std::string& name, const Json& t, const std::stri
   return std::make_shared<const LookupTable>(name, std::move(breakpoints), std::move(flat), e, source + ": " + field);
 }
 
+// "LHS = RHS" (or <=, >=): the comparator's position and kind, exactly one.
+PlantTrimCondition ReadCondition(const std::string& text, const std::vector<std::string>& variables,
+                                 const std::vector<LookupTablePtr>& tables, const std::string& source,
+                                 const std::string& field) {
+  std::size_t at = std::string::npos, width = 0, count = 0;
+  int kind = 0;  // 0 =, -1 <=, +1 >=
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '=' && text[i] != '<' && text[i] != '>') continue;
+    ++count;
+    at = i;
+    if ((text[i] == '<' || text[i] == '>') && i + 1 < text.size() && text[i + 1] == '=') {
+      kind = text[i] == '<' ? -1 : 1;
+      width = 2;
+      ++i;
+    } else if (text[i] == '=') {
+      kind = 0;
+      width = 1;
+    } else {
+      ThrowInputError(source, field, "use <= or >= (strict < and > are not trim conditions)", text);
+    }
+  }
+  if (count != 1) ThrowInputError(source, field, "a condition needs exactly one of =, <=, >= (LHS = RHS)", text);
+  // Each side parsed alone first, so that an error names its side.
+  Expression::Parse(text.substr(0, at), variables, tables, source, field + " (left side)");
+  Expression::Parse(text.substr(at + width), variables, tables, source, field + " (right side)");
+  PlantTrimCondition c;
+  c.text = text;
+  // value = lhs - rhs, built through the parser's own tree: "(lhs) - (rhs)".
+  c.value = Expression::Parse("(" + text.substr(0, at) + ") - (" + text.substr(at + width) + ")", variables, tables,
+                              source, field);
+  const double inf = std::numeric_limits<double>::infinity();
+  c.lo = kind == 1 ? 0.0 : kind == -1 ? -inf : 0.0;
+  c.hi = kind == -1 ? 0.0 : kind == 1 ? inf : 0.0;
+  return c;
+}
+
+template <typename Inline>
+PlantTrimSpec ReadTrim(const Json& t, const NonlinearPlant& p, const std::vector<std::string>& variables,
+                       const Inline& inline_all, const std::string& source) {
+  internal::RequireObject(t, source, "trim");
+  AllowKeys(t, {"conditions", "objective", "initial"}, source, "trim");
+  PlantTrimSpec spec;
+  std::size_t equalities = 0;
+  if (t.contains("conditions")) {
+    const Json& list = internal::RequireList(t["conditions"], source, "trim.conditions");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string field = "trim.conditions[" + std::to_string(i) + "]";
+      PlantTrimCondition c = ReadCondition(internal::ReadString(list[i], source, field), variables, p.tables, source, field);
+      c.value = inline_all(c.value);
+      equalities += c.equality() ? 1 : 0;
+      spec.conditions.push_back(std::move(c));
+    }
+  }
+  if (equalities > p.n_inputs()) {
+    ThrowInputError(source, "trim.conditions",
+                    "over-determine the trim: f = 0 gives " + std::to_string(p.n_states()) + " equations and the " +
+                        std::to_string(equalities) + " equalities more, for " + std::to_string(p.n_states()) +
+                        " states and " + std::to_string(p.n_inputs()) + " inputs",
+                    std::to_string(equalities) + " equalities");
+  }
+  if (t.contains("objective")) {
+    spec.has_objective = true;
+    spec.objective = inline_all(Expression::Parse(internal::ReadString(t["objective"], source, "trim.objective"),
+                                                  variables, p.tables, source, "trim.objective"));
+  }
+  spec.initial.assign(p.n_states() + p.n_inputs(), 0.0);
+  if (t.contains("initial")) {
+    const Json& init = internal::RequireObject(t["initial"], source, "trim.initial");
+    for (auto it = init.begin(); it != init.end(); ++it) {
+      const std::string field = "trim.initial." + it.key();
+      std::size_t index = spec.initial.size();
+      for (std::size_t j = 0; j < p.n_states(); ++j) {
+        if (p.states[j].name == it.key()) index = j;
+      }
+      for (std::size_t j = 0; j < p.n_inputs(); ++j) {
+        if (p.inputs[j].name == it.key()) index = p.n_states() + j;
+      }
+      if (index == spec.initial.size()) ThrowInputError(source, field, "is not a state or an input");
+      spec.initial[index] = internal::ReadNumber(it.value(), source, field);
+    }
+  }
+  return spec;
+}
+
 }  // namespace
 
 std::vector<std::string> NonlinearPlant::Variables() const {
@@ -220,7 +305,7 @@ NonlinearPlant ParsePlantFile(const std::string& json_text, const std::string& s
   const Json doc = internal::ParseOrderedJsonText(json_text, source);
   internal::CheckFileFormat(doc, source, kFormat);
   AllowKeys(doc, {"format", "name", "parameters", "states", "inputs", "constants", "tables", "definitions", "f",
-                  "outputs"},
+                  "outputs", "trim"},
             source, "");
   NonlinearPlant p;
   p.source = source;
@@ -303,7 +388,9 @@ NonlinearPlant ParsePlantFile(const std::string& json_text, const std::string& s
       p.outputs.push_back(std::move(out));
     }
   }
+  if (doc.contains("trim")) p.trim = ReadTrim(doc["trim"], p, variables, inline_all, source);
   const std::size_t n = p.n_states(), m = p.n_inputs();
+  p.trim.initial.resize(n + m, 0.0);
   for (std::size_t i = 0; i < n + p.n_outputs(); ++i) {
     const Expression& e = i < n ? p.f[i] : p.outputs[i - n].value;
     for (std::size_t j = 0; j < n + m; ++j) p.jacobian.push_back(e.Derivative(j));

@@ -16,7 +16,10 @@
 //                      "extrapolation": "linear"}},    by axis or flat)
 //    "definitions": [{"name": "qbar", "value": "..."}],  (optional, in order)
 //    "f": ["...", ...],                               (one per state)
-//    "outputs": [{"name": "an", "unit": "g", "value": "..."}]}  (optional)
+//    "outputs": [{"name": "an", "unit": "g", "value": "..."}],  (optional)
+//    "trim": {"conditions": ["omega = 0", "VT = V", "alpha <= 0.5"],  (optional)
+//             "objective": "el^2",               (optional: minimised)
+//             "initial": {"VT": 500, "thtl": 0.2}}}  (optional start)
 //
 // Expressions use the names of the states, inputs, parameters, constants,
 // earlier definitions and tables, and the grammar of lpv/core/expression.h.
@@ -55,6 +58,24 @@ struct PlantOutput {
   Expression value;
 };
 
+/// A trim condition: lo <= value <= hi (an equality has lo = hi = 0), from
+/// "LHS = RHS", "LHS <= RHS" or "LHS >= RHS" as value = LHS - RHS.
+struct PlantTrimCondition {
+  std::string text;
+  Expression value;
+  double lo = 0.0;
+  double hi = 0.0;
+  bool equality() const { return lo == hi; }
+};
+
+/// What a trim solves for besides f = 0 (lpv/trim/trim.h).
+struct PlantTrimSpec {
+  std::vector<PlantTrimCondition> conditions;
+  bool has_objective = false;
+  Expression objective;        ///< minimised over (x, u) when has_objective
+  std::vector<double> initial; ///< (x, u) start at the first node (n + m; default 0, moved into the bounds)
+};
+
 /// The derivatives of a plant at one point (x, u, rho).
 struct PlantLinearisation {
   Eigen::VectorXd f;  ///< x' (n)
@@ -79,6 +100,7 @@ struct NonlinearPlant {
   /// d f_i / d x_j and d f_i / d u_j, then the same for h: rows f then h,
   /// columns x then u ((n + p) x (n + m), row-major).
   std::vector<Expression> jacobian;
+  PlantTrimSpec trim;
 
   std::size_t n_states() const { return states.size(); }
   std::size_t n_inputs() const { return inputs.size(); }
@@ -106,8 +128,11 @@ bool IsPlantFileText(const std::string& json_text);
 /// a constant that is not finite, a malformed table (lookup_table.h's
 /// checks: increasing breakpoints, sizes), an unknown extrapolation, f of
 /// another length than states, an expression that does not parse, uses an
-/// unknown name or calls a table with the wrong number of arguments, or
-/// more than 512 names in all.
+/// unknown name or calls a table with the wrong number of arguments, a trim
+/// condition without exactly one of =, <=, >=, trim conditions with more
+/// equalities than inputs (f = 0 and them over-determine x, u), an initial
+/// value of a name that is not a state or an input, or more than 512 names
+/// in all.
 NonlinearPlant ParsePlantFile(const std::string& json_text, const std::string& source);
 
 /// Reads `path` (ReadInputFile's errors) and parses it.

@@ -500,6 +500,10 @@ def plant_schema():
             "outputs": {"type": "array", "items": {
                 "type": "object", "additionalProperties": False, "required": ["name", "value"],
                 "properties": {"name": name, "unit": {"type": "string"}, "value": {"$ref": "#/$defs/expression"}}}},
+            "trim": {"type": "object", "additionalProperties": False, "properties": {
+                "conditions": {"type": "array", "items": {"type": "string", "pattern": "^[^=<>]*(=|<=|>=)[^=<>]*$"}},
+                "objective": {"$ref": "#/$defs/expression"},
+                "initial": {"type": "object", "additionalProperties": {"$ref": "#/$defs/number"}}}},
         },
         "allOf": [{"$comment": f"one expression per state (lengths enumerated up to {N_STATES_ENUMERATED} states)",
                    "anyOf": same_len}],

@@ -510,6 +510,11 @@ def file_samples():
     both("plant_table_value_as_string", modified(L, setter("tables", "drag", "values", 1, "0")))
     both("plant_definition_without_value", modified(L, deleter("definitions", 0, "value")))
     both("plant_output_unknown_key", modified(L, setter("outputs", 0, "expr", "theta")))
+    both("plant_trim_unknown_key", modified(L, setter("trim", {"condition": ["theta = 0"]})))
+    both("plant_trim_condition_without_comparator", modified(L, setter("trim", {"conditions": ["theta"]})))
+    both("plant_trim_initial_as_string", modified(L, setter("trim", {"initial": {"theta": "0"}})))
+    loader_only("plant_trim_over_determined", modified(L, setter("trim", {"conditions": ["theta = 0", "torque = 0"]})))
+    loader_only("plant_trim_initial_of_output", modified(L, setter("trim", {"initial": {"height": 0}})))
     # Names across lists, breakpoint order, sizes, expressions against names.
     loader_only("plant_constant_named_like_state", modified(L, setter("constants", "omega", 1)))
     loader_only("plant_table_named_like_function", dump(L).replace('"drag"', '"sin"', 1))
