@@ -160,11 +160,14 @@ std::vector<CommandSpec> MakeCommands() {
   }
   {
     const TrimOptions t;
-    CommandSpec c{"trim", {"PLANT.json [--trim-tol T] [--json]"},
+    CommandSpec c{"trim", {"PLANT.json [--trim-tol T] [--out MODEL.json] [--json]"},
                   "Trim an lpv-plant/1 file at every node of its parameters' grid: f(x, u, rho) = 0 with the file's "
                   "trim conditions and bounds, solved by Ipopt with exact derivatives, continued across the grid "
                   "from the node nearest the nominal point. A node that does not converge has no trim.",
-                  {Opt("--trim-tol", N(t.tolerance)), Opt("--json")}};
+                  {Opt("--trim-tol", N(t.tolerance)),
+                   Opt("--out", "", "write the linearisation at the trims as a gridded lpv-problem/1 model with "
+                                    "the trims (only when every node has one, else exit status 3)"),
+                   Opt("--json")}};
     commands.push_back(c);
   }
   {
@@ -426,8 +429,9 @@ std::string GlobalHelpText() {
   }
   out << "  --version, --help\n"
          "exit status: 0 ran (whatever the verdict), 2 bad usage or input, 3 a package that does not\n"
-         "check out (verify) or a certified output that could not be written (interpolate), 1 internal\n"
-         "failure; progress goes to stderr (--quiet silences it), reports to stdout\n";
+         "check out (verify) or an output that could not be written for want of a certificate\n"
+         "(interpolate) or of trims (trim --out), 1 internal failure; progress goes to stderr (--quiet\n"
+         "silences it), reports to stdout\n";
   return out.str();
 }
 

@@ -1,26 +1,35 @@
-// `lpv trim PLANT.json [--trim-tol T] [--json]`: the trim family of an
+// `lpv trim PLANT.json [--trim-tol T] [--out MODEL.json] [--json]`: the trim family of an
 // lpv-plant/1 file over its parameters' grid (lpv::TrimPlant with Ipopt):
 // per node rho, the trim (x, u), the outputs y, the residual max |f|, the
 // violation of the conditions and bounds, the iterations, the node it was
 // warm-started from, and whether it converged. A node that did not converge
-// is printed as such, never as a trim.
+// is printed as such, never as a trim. --out writes the linearisation at
+// the trims as a gridded lpv-problem/1 model with the trims
+// (lpv::LinearisedProblemJson), only when every node converged: otherwise
+// nothing is written and the exit status is 3.
 //
 // --json prints "plant", "parameters", "states", "inputs", "outputs"
 // (names), "branch", "summary", "converged" (count), "nodes" [{"rho",
 // "converged", "status", "x", "u", "y" (null entries when not converged),
 // "residual", "violation", "iterations", "started_from" (a node index or
-// null for the initial guess)}]. Exit status 0 whenever the trims ran (also
-// with nodes that did not converge); 2 for bad usage or input.
+// null for the initial guess)}], and "out" (the path written, or null).
+// Exit status 0 whenever the trims ran (also with nodes that did not
+// converge, without --out); 3 when --out could not be written for want of
+// trims; 2 for bad usage or input.
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "lpv/cli/commands.h"
 #include "lpv/cli/option_parser.h"
+#include "lpv/cli/output_path.h"
 #include "lpv/core/error.h"
 #include "lpv/core/text_table.h"
 #include "lpv/model/plant_file.h"
+#include "lpv/trim/linearised_problem.h"
 #include "lpv/trim/trim.h"
 
 namespace lpv::cli {
@@ -46,11 +55,28 @@ std::vector<std::string> Names(const std::vector<PlantVariable>& list) {
 int RunTrim(const Args& args) {
   const ParsedOptions parsed(args, Command("trim"));
   parsed.RequirePositional(1, "PLANT.json");
+  CheckOutputOptions(parsed, {"--out"});
   const NonlinearPlant plant = LoadPlantFile(parsed.positional()[0]);
   TrimOptions options;
   options.tolerance = parsed.Number("--trim-tol").value_or(options.tolerance);
   std::unique_ptr<NlpSolver> ipopt = MakeIpoptNlpSolver();
   const TrimReport r = TrimPlant(plant, *ipopt, options);
+  // --out: the linearised model, only with a trim at every node.
+  const std::optional<std::string> out = parsed.Text("--out");
+  bool written = false;
+  if (out && r.converged == r.nodes.size()) {
+    const std::string text = LinearisedProblemJson(plant, r).dump(1) + "\n";
+    std::ofstream file(*out, std::ios::binary | std::ios::trunc);
+    file << text;
+    file.close();
+    if (!file) ThrowInputError(*out, "--out", "error while writing the model");
+    written = true;
+  }
+  const int status = out && !written ? kExitNotCertified : 0;
+  if (out && !written) {
+    std::cerr << "lpv trim: " << *out << " not written: " << r.nodes.size() - r.converged << " of " << r.nodes.size()
+              << " nodes have no trim\n";
+  }
   if (parsed.Flag("--json")) {
     Json j;
     j["plant"] = plant.name;
@@ -72,8 +98,9 @@ int RunTrim(const Args& args) {
                        {"started_from", t.started_from < 0 ? Json(nullptr) : Json(t.started_from)}});
     }
     j["nodes"] = nodes;
+    j["out"] = written ? Json(*out) : Json(nullptr);
     std::cout << j.dump() << "\n";
-    return 0;
+    return status;
   }
   std::cout << "trim '" << plant.name << "': " << r.summary << "\n  " << r.branch << "\n";
   std::vector<std::string> header;
@@ -93,7 +120,8 @@ int RunTrim(const Args& args) {
     table.AddRow(row);
   }
   table.Print(std::cout, "  ");
-  return 0;
+  if (written) std::cout << "Wrote " << *out << " (the linearisation at the trims, lpv-problem/1)\n";
+  return status;
 }
 
 }  // namespace lpv::cli

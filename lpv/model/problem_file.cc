@@ -74,6 +74,7 @@ class ProblemReader {
 
   Parameter ReadParameter(const Json& j, const std::string& field) const;
   RateBound ReadRate(const Json& j, const std::string& field) const;
+  ProblemTrim ReadTrim(const Json& trim, const LpvModel& model) const;
   SignalList ReadSignals(const Json& j, const std::string& field) const;
   ParameterMatrix ReadParameterMatrix(const Json& j, const std::string& field,
                                       const ParameterSet& parameters) const;
@@ -369,7 +370,7 @@ LpvProblem ProblemReader::Read(const Json& doc) {
   internal::CheckFileFormat(doc, source_, kFormat);
   CheckKeys(doc, "",
             {"format", "name", "parameters", "A", "B", "C", "D", "Bu", "Du", "simplex_rate", "states",
-             "disturbances", "inputs", "outputs", "reference"});
+             "disturbances", "inputs", "outputs", "reference", "trim"});
   std::string reference;
   if (doc.contains("reference")) {
     if (!doc["reference"].is_object()) Fail("reference", "must be a JSON object", Describe(doc["reference"]));
@@ -415,7 +416,47 @@ LpvProblem ProblemReader::Read(const Json& doc) {
   if (doc.contains("outputs")) data.outputs = ReadSignals(doc["outputs"], "outputs");
 
   // Cross-matrix sizes and the single scheduling description.
-  return LpvProblem{source_, LpvModel(std::move(data), source_), reference};
+  LpvProblem problem{source_, LpvModel(std::move(data), source_), reference, {}};
+  if (doc.contains("trim")) problem.trim = ReadTrim(doc["trim"], problem.model);
+  return problem;
+}
+
+ProblemTrim ProblemReader::ReadTrim(const Json& trim, const LpvModel& model) const {
+  if (!trim.is_object()) Fail("trim", "must be a JSON object {\"x\", \"u\", \"y\"}", Describe(trim));
+  CheckKeys(trim, "trim", {"x", "u", "y"});
+  if (model.parameters().empty() || model.scheduling() == LpvModel::Scheduling::kSimplex) {
+    Fail("trim", "needs gridded parameters (one trim per grid point)");
+  }
+  const std::size_t points = model.parameters().Grid().size();
+  const auto read = [&](const char* key, std::size_t size, const char* what) {
+    std::vector<Eigen::VectorXd> out;
+    const std::string field = std::string("trim.") + key;
+    if (!trim.contains(key)) {
+      if (size == 0) return out;
+      Fail(field, std::string("missing required key (") + what + " at every grid point)");
+    }
+    const Json& list = RequireArray(trim[key], field);
+    if (list.size() != points) {
+      Fail(field, "expected " + std::to_string(points) + " entries, one per grid point (first parameter slowest)",
+           std::to_string(list.size()) + " entries");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string at = field + "[" + std::to_string(i) + "]";
+      const Json& v = RequireArray(list[i], at);
+      if (v.size() != size) {
+        Fail(at, "expected " + std::to_string(size) + " entries (" + what + ")", std::to_string(v.size()) + " entries");
+      }
+      Eigen::VectorXd e(static_cast<Eigen::Index>(size));
+      for (std::size_t k = 0; k < size; ++k) e(static_cast<Eigen::Index>(k)) = Number(v[k], at + "[" + std::to_string(k) + "]");
+      out.push_back(std::move(e));
+    }
+    return out;
+  };
+  ProblemTrim t;
+  t.x = read("x", model.n_states(), "the states");
+  t.u = read("u", model.has_bu() ? model.n_inputs() : 0, "the inputs, one per column of Bu");
+  t.y = read("y", model.has_c() ? model.n_outputs() : 0, "the outputs, one per row of C");
+  return t;
 }
 
 }  // namespace

@@ -64,6 +64,16 @@ namespace lpv {
 
 /// A loaded problem: the validated model (model.name() is the problem name)
 /// and where it came from.
+/// The operating points a gridded model was linearised about (the optional
+/// "trim" key, written by `lpv trim --out`): one vector per point of the
+/// parameters' grid, first parameter slowest.
+struct ProblemTrim {
+  std::vector<Eigen::VectorXd> x;  ///< n_states entries each
+  std::vector<Eigen::VectorXd> u;  ///< n_inputs (columns of Bu) entries each
+  std::vector<Eigen::VectorXd> y;  ///< n_outputs (rows of C) entries each; empty without C
+  bool empty() const { return x.empty(); }
+};
+
 struct LpvProblem {
   /// The file path or the `source` passed to ParseProblem.
   std::string source;
@@ -72,6 +82,7 @@ struct LpvProblem {
   /// absent): where a catalog problem comes from and its published numbers;
   /// free-form, not interpreted by the loader.
   std::string reference;
+  ProblemTrim trim;  ///< empty unless the file has "trim"
 };
 
 /// Parses and validates an lpv-problem/1 document. `source` names the origin

@@ -93,6 +93,10 @@ def problem_schema():
         "simplex_rate": {"$ref": "#/$defs/number", "minimum": 0},
         "states": signals, "disturbances": signals, "inputs": signals, "outputs": signals,
         "reference": {"type": "object"},
+        "trim": {"type": "object", "additionalProperties": False, "required": ["x"],
+                 "properties": {k: {"type": "array", "minItems": 1,
+                                    "items": {"type": "array", "items": {"$ref": "#/$defs/number"}}}
+                                for k in ("x", "u", "y")}},
     }
     def nonempty_needs(lst, mat):
         return {"if": {"required": [lst], "properties": {lst: {"minItems": 1}}}, "then": {"required": [mat]}}
@@ -123,6 +127,9 @@ def problem_schema():
              "then": {"properties": {m: {"properties": {"affine": {"propertyNames": {"const": "1"}}}}
                                      for m in MATRICES}}},
             nonempty_needs("disturbances", "B"), nonempty_needs("inputs", "Bu"), nonempty_needs("outputs", "C"),
+            {"$comment": "Trims belong to a model over parameters (one per grid point).",
+             "if": {"required": ["trim"]}, "then": {"required": ["parameters"],
+                                                    "properties": {"parameters": {"minItems": 1}}}},
         ],
         "$defs": {
             "number": num(),

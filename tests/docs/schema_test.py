@@ -311,6 +311,13 @@ def file_samples():
     both("problem_range_above_1e100", modified(P, setter("parameters", 0, "min", -1e200)))
     both("problem_overflowing_literal", '{"format": "lpv-problem/1", "A": [[1e999]]}\n')
     both("problem_nan_literal", '{"format": "lpv-problem/1", "A": [[NaN]]}\n')
+    both("problem_trim_not_object", modified(P, setter("trim", [0, 0])))
+    both("problem_trim_unknown_key", modified(P, setter("trim", {"x": [[0, 0]] * 3, "z": []})))
+    both("problem_trim_without_x", modified(P, setter("trim", {"u": [[0]] * 3})))
+    both("problem_trim_without_parameters", modified(P, lambda d: (d.pop("parameters"), d.update(
+        A=[[0, 1], [-2, -0.5]], trim={"x": [[0, 0]]}))))
+    loader_only("problem_trim_wrong_count", modified(P, setter("trim", {"x": [[0, 0]] * 2})))
+    loader_only("problem_trim_wrong_size", modified(P, setter("trim", {"x": [[0, 0, 0]] * 3})))
     both("problem_duplicate_key", '{"format": "lpv-problem/1", "A": [[-1]], "A": [[-2]]}\n')
     both("problem_nominal_as_string", modified(P, setter("parameters", 0, "nominal", "0.5")))
     both("problem_rate_interval_excluding_0", modified(P, setter("parameters", 0, "rate", [0.1, 0.5])))

@@ -4,6 +4,8 @@
 // input naming the field (exit 2).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -50,6 +52,31 @@ TEST(TrimCliTest, TrimsEveryNodeWithinTheLimitsAndReportsTheOthers) {
   EXPECT_TRUE(j["nodes"][1]["started_from"].is_null());  // the nominal node (mass 3)
   const auto human = RunLpv("trim '" + path + "'");
   EXPECT_NE(human.out.find("3 of 4 nodes trimmed"), std::string::npos) << human.out;
+  // --out needs a trim at every node: exit 3 and no file.
+  const std::string model = ScratchPath("cart_model.json");
+  std::remove(model.c_str());
+  const auto out = RunLpv("trim '" + path + "' --out '" + model + "'");
+  EXPECT_EQ(out.status, 3) << out.err;
+  EXPECT_NE(out.err.find("not written: 1 of 4 nodes have no trim"), std::string::npos) << out.err;
+  EXPECT_FALSE(std::ifstream(model).good());
+}
+
+TEST(TrimCliTest, OutWritesAModelThatLoadsAndCertifies) {
+  std::string text = kCart;
+  text.replace(text.find(", 8]}]"), 6, "]}]");  // grid 1, 3, 5: every node trims
+  text.replace(text.find("\"max\": 8"), 8, "\"max\": 5");
+  const std::string path = ScratchPath("cart5.json"), model = ScratchPath("cart5_model.json");
+  WriteTextFile(path, text);
+  const auto r = RunLpv("trim '" + path + "' --out '" + model + "' --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["out"], model);
+  const auto v = RunLpv("validate '" + model + "' --json");
+  ASSERT_EQ(v.status, 0) << v.err;
+  const nlohmann::json j = nlohmann::json::parse(v.out);
+  EXPECT_EQ(j["form"]["A"], "gridded");
+  // mass x'' = force - 2 mass pos - friction: A21 = -2 at every node.
+  const auto c = RunLpv("certify '" + model + "' --lyapunov affine --json");
+  EXPECT_EQ(c.status, 0) << c.err;
 }
 
 TEST(TrimCliTest, BadInputNamesTheFieldAndExitsTwo) {

@@ -11,6 +11,8 @@
 #include <string>
 
 #include "lpv/core/error.h"
+#include "lpv/model/problem_file.h"
+#include "lpv/trim/linearised_problem.h"
 
 namespace lpv {
 namespace {
@@ -73,6 +75,35 @@ TEST(TrimTest, InequalitiesAndAnObjectiveChooseAmongTrims) {
   ASSERT_TRUE(r.nodes[2].converged) << r.nodes[2].status;
   EXPECT_NEAR(r.nodes[2].x(0), std::asin(2.0 / (9.81 * 1.5)), 1e-6);
   EXPECT_NEAR(r.nodes[2].u(0), 2.0, 1e-6);  // at the limit
+}
+
+TEST(TrimTest, TheLinearisationAtTheTrimsIsAGriddedProblemWithTheTrims) {
+  const NonlinearPlant plant = ParsePlantFile(Pendulum(R"({"conditions": ["theta = 0.1"]})"), "p.json");
+  std::unique_ptr<NlpSolver> ipopt = MakeIpoptNlpSolver();
+  const TrimReport r = TrimPlant(plant, *ipopt);
+  ASSERT_EQ(r.converged, 3u) << r.summary;
+  const LpvProblem problem = ParseProblem(LinearisedProblemJson(plant, r).dump(), "linearised.json");
+  ASSERT_EQ(problem.trim.x.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double L = r.nodes[i].rho(0), J = L * L;
+    const Eigen::VectorXd rho = Eigen::VectorXd::Constant(1, L);
+    // A = [[0, 1], [-g cos(0.1) / L, (-c - d(drag omega)/domega at 0) / J]]: drag(omega) omega has
+    // derivative 0 at omega = 0 (the table's value there is 0).
+    Eigen::MatrixXd a(2, 2);
+    a << 0, 1, -9.81 * std::cos(0.1) / L, -0.1 / J;
+    EXPECT_LT((problem.model.a().Evaluate(rho) - a).norm(), 1e-9) << "node " << i;
+    EXPECT_NEAR(problem.model.bu().Evaluate(rho)(1, 0), 1.0 / J, 1e-12);
+    EXPECT_NEAR(problem.model.c().Evaluate(rho)(0, 0), L * std::sin(0.1), 1e-9);
+    EXPECT_NEAR(problem.trim.u[i](0), 9.81 * L * std::sin(0.1), 1e-8);
+    EXPECT_NEAR(problem.trim.y[i](0), -L * std::cos(0.1), 1e-9);
+  }
+  EXPECT_EQ(problem.model.states()[0].name, "theta");
+  EXPECT_EQ(problem.model.inputs()[0].unit, "N m");
+  // A family with a node that has no trim is not written.
+  const NonlinearPlant steep = ParsePlantFile(Pendulum(R"({"conditions": ["theta = 0.2"]})"), "p.json");
+  const TrimReport partial = TrimPlant(steep, *ipopt);
+  ASSERT_EQ(partial.converged, 2u);
+  EXPECT_THROW(LinearisedProblemJson(steep, partial), InputError);
 }
 
 TEST(TrimTest, ConditionsThatOverDetermineTheTrimAreRefused) {
