@@ -8,7 +8,9 @@
 // of lpv, Eigen and both LMI backends linked into it ("ipopt", "csdp"; the
 // settings' "solver" names the one that ran), the creation time (UTC), the
 // files with their checksums, the subject ("file": a copied lpv-problem/1 file
-// "model.json"; "lesson": the lesson's table "table.json" with the rate bound),
+// "model.json"; "file+table": with the gain table "table.json"; a registered
+// plant's name, e.g. "lesson": its table "table.json" with the nodes and rate
+// bound, rebuilt by `lpv verify` through lpv/plant/registered_plant.h),
 // the parameter set certified over (ranges, rates, grids), the settings
 // (Lyapunov class, decay rate, condition bound, solver and its tolerance), the
 // verdict, margin and guarantee, the certificate (basis, P_k) and the
@@ -39,7 +41,7 @@ struct EvidenceFile {
 /// What the caller knows about the certification it packages.
 struct EvidenceRequest {
   std::string command;               ///< the command line, for the record
-  std::string subject;               ///< "file" or "lesson"
+  std::string subject;               ///< "file", "file+table" or a registered plant's name
   std::vector<EvidenceFile> files;   ///< copied and checksummed
   nlohmann::ordered_json settings;   ///< solver name, tolerance, ... (free-form)
   nlohmann::ordered_json subject_data;  ///< e.g. the lesson's nodes and rate
