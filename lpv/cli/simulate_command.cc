@@ -77,8 +77,8 @@ SimulateArgs Parse(const Args& args) {
   options.RequirePositional(1, "the plant name");
   const RegisteredPlant& plant = *parsed.plant;
   parsed.source = "simulate " + plant.name;
-  const std::string& kSource = parsed.source;
-  parsed.scenario.nodes = ParsePlantNodes(options, plant, kSource);
+  const std::string& source = parsed.source;
+  parsed.scenario.nodes = ParsePlantNodes(options, plant, source);
   parsed.scenario.dt = plant.default_dt;
   parsed.scenario.duration = plant.default_duration;
   parsed.json = options.Flag("--json");
@@ -99,7 +99,7 @@ SimulateArgs Parse(const Args& args) {
     throw UsageError{"--nodes and --table exclude each other (the table has its nodes)"};
   }
   if (parsed.scenario.dt > parsed.scenario.duration) {
-    ThrowInputError(kSource, "--dt", "must not exceed --duration " + Text(parsed.scenario.duration),
+    ThrowInputError(source, "--dt", "must not exceed --duration " + Text(parsed.scenario.duration),
                     Text(parsed.scenario.dt));
   }
   // N = llround(T / dt) intervals, N + 1 samples (the lesson's loop).
@@ -109,7 +109,7 @@ SimulateArgs Parse(const Args& args) {
   if (samples > max_samples) {
     char count[64];
     std::snprintf(count, sizeof(count), "%.0f", samples);
-    ThrowInputError(kSource, "--dt",
+    ThrowInputError(source, "--dt",
                     "with --duration " + Text(parsed.scenario.duration) + " gives " + count +
                         " samples, more than the " + FormatNumber(max_samples) + " allowed" +
                         (csv ? " with --csv" : "") + " (use a larger --dt or a shorter --duration)",

@@ -170,8 +170,6 @@ Interval LookupTable::Enclose(const Interval* box, const int* orders) const {
   }
   double min = std::numeric_limits<double>::infinity(), max = -min, magnitude = 0.0;
   if (zero_possible) min = max = 0.0;
-  bool any = false;
-  for (std::size_t k = 0; k < d; ++k) any = any || !pieces[k].empty();
   std::size_t choice[kMaxDims] = {0, 0, 0};
   bool empty = false;
   for (std::size_t k = 0; k < d; ++k) empty = empty || pieces[k].empty();
@@ -199,7 +197,6 @@ Interval LookupTable::Enclose(const Interval* box, const int* orders) const {
     }
     if (k == d) break;
   }
-  if (!any && !zero_possible) return Interval::Undefined();
   if (!std::isfinite(min) || !std::isfinite(max)) return Interval::Undefined();
   // Rounding of the corner formula: 2^d products of d + 1 rounded factors
   // summed, each factor within a few units of its exact value.

@@ -81,16 +81,6 @@ std::vector<PlantVariable> ReadVariables(const Json& doc, const char* key, bool 
   return out;
 }
 
-// The values of a table, nested by axis (depth = number of axes) or flat.
-void Flatten(const Json& v, std::size_t depth, const std::string& source, const std::string& field,
-             std::vector<double>* out) {
-  if (v.is_array() && depth > 0) {
-    for (std::size_t i = 0; i < v.size(); ++i) Flatten(v[i], depth - 1, source, field + "[" + std::to_string(i) + "]", out);
-    return;
-  }
-  out->push_back(internal::ReadNumber(v, source, field));
-}
-
 LookupTablePtr ReadTable(const std::string& name, const Json& t, const std::string& source) {
   const std::string field = "tables." + name;
   internal::RequireObject(t, source, field);
@@ -131,7 +121,9 @@ LookupTablePtr ReadTable(const std::string& name, const Json& t, const std::stri
         };
     walk(values, 0, field + ".values");
   } else {
-    Flatten(values, 1, source, field + ".values", &flat);
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      flat.push_back(internal::ReadNumber(values[i], source, field + ".values[" + std::to_string(i) + "]"));
+    }
   }
   LookupTable::Extrapolation e = LookupTable::Extrapolation::kLinear;
   if (t.contains("extrapolation")) {
